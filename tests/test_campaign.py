@@ -268,3 +268,16 @@ def test_steady_lift_null_input_drops_an_inherited_one(default):
     none = {k: None for k in default["steady_lift"]["inputs"]}
     with pytest.raises(ConfigError, match="every held input is null"):
         campaign.steady_labels(load(overrides={"steady_lift": {"inputs": none}}))
+
+
+def test_local_time_step_reaches_base_flow_and_steady_cases_only_when_set(default):
+    """baseflow.local_time_step: absent from the cases unless set, so that the default
+    campaign's cases (the rules' params) do not change; set, it reaches base flows and steady
+    runs; not a boolean, the schema refuses it naming the key."""
+    assert "local_time_step" not in campaign.steady_case(default, "fine", "mode1")["baseflow"]
+    assert "local_time_step" not in campaign.baseflow_case(default, 0.2)["baseflow"]
+    lts = load(overrides={"baseflow": {"local_time_step": True}})
+    for case in (campaign.steady_case(lts, "fine", "mode1"), campaign.baseflow_case(lts, 0.2)):
+        assert validate_case(case)["baseflow"]["local_time_step"] is True
+    with pytest.raises((ConfigError, WorkflowError), match="local_time_step"):
+        load(overrides={"baseflow": {"local_time_step": "often"}})

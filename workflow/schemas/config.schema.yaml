@@ -129,6 +129,12 @@ properties:
       residual_tol: {$ref: "#/$defs/positive", default: 1.0e-6}
       t_max: {$ref: "#/$defs/positive", default: 200.0}
       check_every: {$ref: "#/$defs/positive", description: "residual check interval"}
+      local_time_step:
+        type: boolean
+        description: >
+          march base flows and steady-lift runs in pseudo-time, each node at its own stable
+          step and the body's nodes at the global one (fewer steps, same steady lift to about
+          1e-3; README, "Local time stepping"); unset means false
 
   pulse:
     description: identification pulse, the linear ramp of eq. 7 (one DNS per input and Mach)

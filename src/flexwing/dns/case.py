@@ -8,7 +8,7 @@ A case is a plain mapping (a YAML file read with `yaml.safe_load`):
     inputs:   {mode1: {kind: linear_ramp, w_max: 0.0017453, a: 1000, t1: 0.01, t2: 0.011}}
     time:     {t_end: 20, cfl: 1.2, fourier: 0.4, dt_output: 0.001}
     numerics: {filter_sigma: 0.1, sponge_width: 10, sponge_strength: 5}
-    baseflow: {residual_tol: 1e-6, t_max: 300, check_every: 0.5}
+    baseflow: {residual_tol: 1e-6, t_max: 300, check_every: 0.5, local_time_step: false}
     run:      {checkpoint_minutes: 5, progress_seconds: 10, snapshot_times: [],
                snapshot_window: [x0, x1, y0, y1]}
 
@@ -129,6 +129,8 @@ CASE_SCHEMA = {
                 "residual_tol": {**_POS, "default": 1e-6},
                 "t_max": {**_POS, "default": 300.0},
                 "check_every": {**_POS, "default": 0.5},
+                # local time stepping (pseudo-time) for the steady march: `Solver.local_time_steps`
+                "local_time_step": {"type": "boolean", "default": False},
             },
             "default": {},
         },

@@ -107,12 +107,12 @@ def _held_edges(out, q0, acc, mode):
 def rhs_fused(q, prim, dy, rhs, ix, iy, sx, sy, sigx, sigy, qinf, mu, kappa):
     """dq/dt at nodes 2..n-3: -(F_x + G_y) + viscous + heat conduction - sigma (q - q_inf)."""
     rhs_stage(q, prim, dy, rhs, rhs, rhs, ix, iy, sx, sy, sigx, sigy, qinf, mu, kappa,
-              0.0, 0.0, RHS_ONLY)  # fmt: skip
+              0.0, 0.0, RHS_ONLY, None)  # fmt: skip
 
 
 @njit(parallel=True, **_OPTS)
 def rhs_stage(q, prim, dy, out, q0, acc, ix, iy, sx, sy, sigx, sigy, qinf, mu, kappa,
-              c_stage, c_acc, mode):  # fmt: skip
+              c_stage, c_acc, mode, tau=None):  # fmt: skip
     """The right-hand side r = dq/dt of the stage state q, fused with its RK4 update.
 
     r = -(F_x + G_y) + viscous + heat conduction - sigma (q - q_inf) at nodes 2..n-3 (0 on the
@@ -121,6 +121,10 @@ def rhs_stage(q, prim, dy, out, q0, acc, ix, iy, sx, sy, sigx, sigy, qinf, mu, k
       RK_FIRST   acc = q0 + c_acc r,  out = q0 + c_stage r
       RK_MIDDLE  acc += c_acc r,      out = q0 + c_stage r
       RK_LAST    out = acc + c_acc r
+    With `tau` (an (nx, ny) field of local time steps) every r is scaled by tau[i, j]: c_stage and
+    c_acc are then the RK4 fractions of the step (1/2, 1/6, ...), the local time stepping of
+    steady runs.  tau=None compiles a separate specialisation without the field (numba prunes
+    the branch), so time-accurate runs do not read it.
     `out` must not alias q (its neighbours are still being read).  Fusing saves the pass that
     wrote r and read it back: 8 of the ~50 arrays a stage moves per cell.
     """
@@ -267,19 +271,34 @@ def rhs_stage(q, prim, dy, out, q0, acc, ix, iy, sx, sy, sigx, sigy, qinf, mu, k
         # the RK4 update of row i: r sits in out[:, i] (in L1) and is replaced by the stage state
         # (branch-free loops that vectorise)
         for m in range(4):
-            if mode == RK_LAST:
-                for j in range(_U2, uint64(ny) - _U2):
-                    out[m, i, j] = acc[m, i, j] + c_acc * out[m, i, j]
-            elif mode == RK_FIRST:
-                for j in range(_U2, uint64(ny) - _U2):
-                    r = out[m, i, j]
-                    acc[m, i, j] = q0[m, i, j] + c_acc * r
-                    out[m, i, j] = q0[m, i, j] + c_stage * r
-            elif mode == RK_MIDDLE:
-                for j in range(_U2, uint64(ny) - _U2):
-                    r = out[m, i, j]
-                    acc[m, i, j] += c_acc * r
-                    out[m, i, j] = q0[m, i, j] + c_stage * r
+            if tau is None:
+                if mode == RK_LAST:
+                    for j in range(_U2, uint64(ny) - _U2):
+                        out[m, i, j] = acc[m, i, j] + c_acc * out[m, i, j]
+                elif mode == RK_FIRST:
+                    for j in range(_U2, uint64(ny) - _U2):
+                        r = out[m, i, j]
+                        acc[m, i, j] = q0[m, i, j] + c_acc * r
+                        out[m, i, j] = q0[m, i, j] + c_stage * r
+                elif mode == RK_MIDDLE:
+                    for j in range(_U2, uint64(ny) - _U2):
+                        r = out[m, i, j]
+                        acc[m, i, j] += c_acc * r
+                        out[m, i, j] = q0[m, i, j] + c_stage * r
+            else:
+                if mode == RK_LAST:
+                    for j in range(_U2, uint64(ny) - _U2):
+                        out[m, i, j] = acc[m, i, j] + c_acc * tau[i, j] * out[m, i, j]
+                elif mode == RK_FIRST:
+                    for j in range(_U2, uint64(ny) - _U2):
+                        r = out[m, i, j] * tau[i, j]
+                        acc[m, i, j] = q0[m, i, j] + c_acc * r
+                        out[m, i, j] = q0[m, i, j] + c_stage * r
+                elif mode == RK_MIDDLE:
+                    for j in range(_U2, uint64(ny) - _U2):
+                        r = out[m, i, j] * tau[i, j]
+                        acc[m, i, j] += c_acc * r
+                        out[m, i, j] = q0[m, i, j] + c_stage * r
 
 
 @njit(**_OPTS)
@@ -379,4 +398,41 @@ def scan_state(q, ix, iy, gamma, nu_coeff, rows):
             rv = max(rv, nu_coeff * ir * (ix[i] * ix[i] + iy[j] * iy[j]))
         rows[0, i] = ra
         rows[1, i] = rv
+        rows[2, i] = bad
+
+
+@njit(
+    parallel=True,
+    cache=True,
+    fastmath={"contract", "arcp", "nsz", "reassoc"},  # no nnan/ninf: NaN must be seen
+    boundscheck=False,
+    error_model="numpy",
+)
+def local_time_steps(q, ix, iy, gamma, nu_coeff, cfl, fourier, sigx, sigy, tau, rows):
+    """Local stable time step of every node, tau = min(cfl / acoustic rate, fourier / viscous
+    rate, 1 / sponge rate) with the rates of `scan_state`, into tau (nx, ny); per-row minima of
+    tau and counts of non-finite or non-physical cells into rows[0] and rows[2].
+    """
+    nx, ny = q.shape[1], q.shape[2]
+    gm1 = gamma - 1.0
+    for i in prange(nx):
+        tmin = 1e300
+        bad = 0.0
+        for j in range(uint64(ny)):
+            rho = q[0, i, j]
+            ir = 1.0 / rho
+            u = q[1, i, j] * ir
+            v = q[2, i, j] * ir
+            p = gm1 * (q[3, i, j] - 0.5 * rho * (u * u + v * v))
+            ok = (rho > 0.0) & (p > 0.0) & (abs(u) < 1e300) & (abs(v) < 1e300) & (p < 1e300)
+            bad += 0.0 if ok else 1.0
+            a = np.sqrt(gamma * max(p, 0.0) * ir)
+            ra = (abs(u) + a) * ix[i] + (abs(v) + a) * iy[j]
+            rv = nu_coeff * ir * (ix[i] * ix[i] + iy[j] * iy[j])
+            rs = max(sigx[i], sigy[j])
+            t = min(cfl / ra, fourier / rv)
+            t = min(t, 1.0 / rs) if rs > 0.0 else t
+            tau[i, j] = t
+            tmin = min(tmin, t)
+        rows[0, i] = tmin
         rows[2, i] = bad

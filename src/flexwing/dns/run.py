@@ -50,7 +50,14 @@ def _baseflow_key(case: dict) -> str:
     sub["body"] = {"thickness": b["thickness"], "kernel_width": b["kernel_width"]}
     if b["bdim_order"] != 0:  # keys of order-0 base flows unchanged
         sub["body"]["bdim_order"] = b["bdim_order"]
+    sub.update(_march(case))
     return case_hash(sub)
+
+
+def _march(case: dict) -> dict:
+    """The part of `baseflow` that changes the march (not its stopping rule): local time
+    stepping; empty for global steps, so that the keys of those runs are unchanged."""
+    return {"baseflow": {"local_time_step": True}} if case["baseflow"]["local_time_step"] else {}
 
 
 class Progress:
@@ -169,7 +176,12 @@ def _converge(case: dict, out: Path, *, static: bool, log, checkpoint_path, init
     bf = case["baseflow"]
     # the march's identity: not its stopping rule (baseflow.*), so that a run stopped at
     # baseflow.t_max continues when started again with a larger one, as its error says
-    key = _baseflow_key(case) if not static else case_hash({**case, "run": {}, "baseflow": {}})
+    key = (
+        _baseflow_key(case)
+        if not static
+        else case_hash({**case, "run": {}, "baseflow": {}, **_march(case)})
+    )
+    local = case["baseflow"]["local_time_step"]
     hist = {"time": [], "residual": [], "cl": [], "cd": []}
     if static:  # the reported steady lift, watched as it settles
         hist["cl_cv"] = []
@@ -219,10 +231,21 @@ def _converge(case: dict, out: Path, *, static: bool, log, checkpoint_path, init
             )
         t_check = t_prev + bf["check_every"]
         while solver.t < t_check - 1e-12:
-            dt = min(solver.stable_dt(), t_check - solver.t)
-            solver.step(dt)
+            if local:  # every node at its own stable step; solver.t is the body's time
+                dt, tau = solver.local_time_steps()
+                if dt > t_check - solver.t:
+                    tau *= (t_check - solver.t) / dt
+                    dt = t_check - solver.t
+                solver.step(dt, tau)
+            else:
+                dt = min(solver.stable_dt(), t_check - solver.t)
+                solver.step(dt)
             prog(solver.step_count, solver.t, dt, f"residual {residual:.2e}")
-        dq = (solver.q[interior] - q_prev[interior]) / (solver.t - t_prev) / scale
+        elapsed = solver.t - t_prev  # each node's own elapsed time, with local steps
+        if local:
+            dt, tau = solver.local_time_steps()
+            elapsed = elapsed * tau[interior[1:]] / dt
+        dq = (solver.q[interior] - q_prev[interior]) / elapsed / scale
         residual = float(np.max(np.sqrt(np.mean(dq * dq, axis=(1, 2)))))
         cd, cl = solver.forces()
         for k, v in zip(
@@ -250,6 +273,11 @@ def _converge(case: dict, out: Path, *, static: bool, log, checkpoint_path, init
         cell_steps_per_s=solver.step_count * solver.grid.nx * solver.grid.ny / max(wall, 1e-9),
         cl=cl,
         cd=cd,
+        time_stepping=(
+            "local: each node at its own stable step, the body's nodes at the global one"
+            if local
+            else "global: one stable step for all nodes"
+        ),
         **start,
     )
     if static:

@@ -210,33 +210,64 @@ class Solver:
             where = f"largest wave rate at node ({i}, {j}) x={g.x[i]:.4g} y={g.y[j]:.4g}"
         return f"{what} at step {self.step_count}, t = {self.t:.6g}: {where}"
 
-    def _stage(self, q_in, out, dt_stage, dt_acc, mode) -> None:
+    def local_time_steps(self) -> tuple[float, np.ndarray]:
+        """(dt, tau): the local stable time step of every node (`kernels.local_time_steps`, the
+        cfl and fourier of this solver) with the nodes the body kernels reach (`_box`) held at
+        dt, the global stable step, the one a time-accurate run takes there.
+
+        Local time stepping, dq/dt = tau/dt r(q) in pseudo-time, has the steady states of
+        r(q) = 0 for any tau > 0; the BDIM blend and the filter act once per stage and step,
+        so their steady states depend on the step size (measured: halving dt raises the coarse
+        grid's mode-1 camber lift by 2.4 %).  Holding tau = dt on the body's nodes keeps the
+        blend's steady state that of the global-step run; only the filter's, far from the body,
+        changes (measured: 1e-4 of the lift).
+        """
+        g, gas = self.grid, self.gas
+        if getattr(self, "_tau", None) is None:
+            self._tau = np.empty((g.nx, g.ny))
+        tau, r = self._tau, self._rows
+        K.local_time_steps(
+            self.q, g.ix, g.iy, gas.gamma, self._nu_coeff, self.cfl, self.fourier,
+            self.sigx, self.sigy, tau, r,
+        )  # fmt: skip
+        if r[2].sum():
+            raise DivergenceError(self.describe_failure("non-finite or non-physical state"))
+        dt = float(r[0].min())
+        if not isinstance(self.body, NoBody):
+            i0, i1, j0, j1 = self._box(self.body.params(self.body.kinematics(self.t)))
+            tau[i0:i1, j0:j1] = dt
+        return dt, tau
+
+    def _stage(self, q_in, out, dt_stage, dt_acc, mode, tau=None) -> None:
         """Right-hand side of q_in fused with its RK4 update into out (kernels.rhs_stage)."""
         g, gas = self.grid, self.gas
         K.primitives(q_in, self._prim, gas.gamma - 1.0, gas.R)
         K.y_derivatives(self._prim, self._dy, g.iy)
         K.rhs_stage(
             q_in, self._prim, self._dy, out, self.q, self._acc, g.ix, g.iy, g.sx, g.sy,
-            self.sigx, self.sigy, self.q_inf, gas.mu, gas.kappa, dt_stage, dt_acc, mode,
+            self.sigx, self.sigy, self.q_inf, gas.mu, gas.kappa, dt_stage, dt_acc, mode, tau,
         )  # fmt: skip
 
-    def step(self, dt: float) -> None:
+    def step(self, dt: float, tau: np.ndarray | None = None) -> None:
         """Advance by dt (classic RK4, BDIM blend after each stage, filter, blend).
 
         The step start q is the RK4 base state; the stages alternate between two buffers
-        (b, c) and the last one writes the new state back into q (it is no longer read)."""
+        (b, c) and the last one writes the new state back into q (it is no longer read).
+        With `tau` (`local_time_steps`) each node advances by its own tau[i, j], and the time
+        by dt, the step of the body's nodes (a steady body: the blends use its time)."""
         q, b, c = self.q, self._b, self._c
         t = self.t
         # the body geometry of the two stage times first: the kernels then follow each other
         # without Python work in between, so that OpenMP's worker threads never fall asleep
         half, full = self._geometry(t + 0.5 * dt), self._geometry(t + dt)
-        self._stage(q, b, 0.5 * dt, dt / 6.0, K.RK_FIRST)
+        h = 1.0 if tau is not None else dt  # the RK4 fractions scale tau, or dt
+        self._stage(q, b, 0.5 * h, h / 6.0, K.RK_FIRST, tau)
         self.apply_body(b, t + 0.5 * dt, half)
-        self._stage(b, c, 0.5 * dt, dt / 3.0, K.RK_MIDDLE)
+        self._stage(b, c, 0.5 * h, h / 3.0, K.RK_MIDDLE, tau)
         self.apply_body(c, t + 0.5 * dt, half)
-        self._stage(c, b, dt, dt / 3.0, K.RK_MIDDLE)
+        self._stage(c, b, h, h / 3.0, K.RK_MIDDLE, tau)
         self.apply_body(b, t + dt, full)
-        self._stage(b, q, 0.0, dt / 6.0, K.RK_LAST)
+        self._stage(b, q, 0.0, h / 6.0, K.RK_LAST, tau)
         if self.filter_sigma > 0.0:
             K.filter_x(q, b, self.filter_sigma)
             K.filter_y(b, q, self.filter_sigma)
