@@ -3,7 +3,7 @@
 Prints, for a default-sized grid:
   * cell-steps/s of one complete step (RK4 right-hand sides with fluxes, viscous and heat terms,
     sponge; stage updates; BDIM blend of a deflecting plate; filter; stability scan; forces)
-    on 1 thread and on all threads;
+    on 1 thread and on all threads, and on all threads with local time steps (steady marches);
   * a STREAM-triad bandwidth (a = b + s c, numba, all threads) measured in the same process;
   * the bytes one cell-step must move (array passes counted from the kernels) and the fraction
     of the triad bandwidth limit reached;
@@ -11,7 +11,7 @@ Prints, for a default-sized grid:
   * peak memory; projected wall time of one paper-resolution pulse run and of a default one.
 Last line, machine-readable:
   RESULT cell_steps_per_s_1t=... cell_steps_per_s_all=... triad_GBps=... roofline_fraction=...
-  numpy_speedup=...
+  numpy_speedup=... cell_steps_per_s_local=...
 
 Usage: python benchmarks/dns_throughput.py [--nx 200 --ny 160 --steps 60]
 The step rates are the best of 5 timed blocks (the median is printed beside it).
@@ -90,6 +90,22 @@ def time_steps(s: Solver, steps: int, blocks: int = 5) -> tuple[float, float]:
     return float(np.max(rates)), float(np.median(rates))
 
 
+def time_local_steps(s: Solver, steps: int, blocks: int = 5) -> float:
+    """Best cell-steps/s over `blocks` blocks of local-time-step steps (the steady march with
+    baseflow.local_time_step: local steps field, step, forces)."""
+    dt, tau = s.local_time_steps()
+    s.step(dt, tau)  # compile / warm up
+    rates = []
+    for _ in range(blocks):
+        t0 = time.perf_counter()
+        for _ in range(steps):
+            dt, tau = s.local_time_steps()
+            s.step(dt, tau)
+            s.forces()
+        rates.append(steps * s.grid.nx * s.grid.ny / (time.perf_counter() - t0))
+    return float(np.max(rates))
+
+
 def numpy_speedup(s: Solver, repeats=5) -> float:
     sig = sponge_2d(s.sigx, s.sigy)
     out = np.zeros_like(s.q)
@@ -144,6 +160,11 @@ def main(argv=None):
         f"full step, {nthreads} threads     : {ra:.3e} cell-steps/s  "
         f"(speed-up {ra / r1:.2f}x from {nthreads} threads; median {ma:.3e}, {ma / m1:.2f}x)"
     )
+    rl = time_local_steps(s, args.steps)
+    print(
+        f"local time steps, {nthreads} threads: {rl:.3e} cell-steps/s "
+        f"({rl / ra:.2f} of the global-step rate; steady marches only)"
+    )
     bw = triad_bandwidth()
     print(f"STREAM triad ({nthreads} threads) : {bw:.2f} GB/s")
     need = ra * BYTES_PER_CELL_STEP / 1e9
@@ -177,7 +198,8 @@ def main(argv=None):
     )
     print(
         f"RESULT cell_steps_per_s_1t={r1:.4e} cell_steps_per_s_all={ra:.4e} "
-        f"triad_GBps={bw:.3f} roofline_fraction={frac:.3f} numpy_speedup={sp:.2f}"
+        f"triad_GBps={bw:.3f} roofline_fraction={frac:.3f} numpy_speedup={sp:.2f} "
+        f"cell_steps_per_s_local={rl:.4e}"
     )
 
 

@@ -219,8 +219,9 @@ class Solver:
         r(q) = 0 for any tau > 0; the BDIM blend and the filter act once per stage and step,
         so their steady states depend on the step size (measured: halving dt raises the coarse
         grid's mode-1 camber lift by 2.4 %).  Holding tau = dt on the body's nodes keeps the
-        blend's steady state that of the global-step run; only the filter's, far from the body,
-        changes (measured: 1e-4 of the lift).
+        blend's steady state that of the global-step run; only the filter's, away from the
+        body, changes (measured: 1.1e-3 of that lift on the 142 x 114 grid, 4.5e-4 on the test
+        grid; 5e-3 without the hold).
         """
         g, gas = self.grid, self.gas
         if getattr(self, "_tau", None) is None:
