@@ -50,7 +50,9 @@ def test_default_config_is_the_laptop_campaign(default):
 
 
 def test_every_shipped_config_validates_and_builds_valid_cases():
-    for extra in ([], ["paper.yaml"], ["test_sweep.yaml"], ["test_tiny.yaml"]):
+    overlays = sorted(p.name for p in (ROOT / "config").glob("*.yaml") if p.name != "config.yaml")
+    assert {"paper.yaml", "steady_fine.yaml", "steady_thickness.yaml"} <= set(overlays)
+    for extra in ([], *([o] for o in overlays)):
         config = load(*extra)
         cases = campaign.all_cases(config, grid_convergence=True)
         for job, case in cases.items():
