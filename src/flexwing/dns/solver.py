@@ -79,6 +79,7 @@ class Solver:
         self._prim = np.empty(shape)
         self._dy = np.zeros((2, grid.nx, grid.ny))
         self._rows = np.zeros((3, grid.nx))
+        self._tau = None  # local time steps (`local_time_steps`), allocated on first use
         self._nu_coeff = max(4.0 / 3.0, gas.gamma / gas.prandtl) * gas.mu
 
     # ------------------------------------------------------------------ physics pieces
@@ -224,7 +225,7 @@ class Solver:
         grid; 5e-3 without the hold).
         """
         g, gas = self.grid, self.gas
-        if getattr(self, "_tau", None) is None:
+        if self._tau is None:
             self._tau = np.empty((g.nx, g.ny))
         tau, r = self._tau, self._rows
         K.local_time_steps(
