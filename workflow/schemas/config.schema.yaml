@@ -35,6 +35,11 @@ $defs:
       nx: {type: integer, minimum: 16, maximum: 20000}
       ny: {type: integer, minimum: 16, maximum: 20000}
       dx_min: {$ref: "#/$defs/positive", description: "minimum spacing near the plate"}
+      align_edges:
+        type: boolean
+        description: >
+          nodes exactly on the plate's leading and trailing edges, so that every grid of a
+          convergence study sees the edges at the same sub-cell position (flexwing.dns.grid)
 
 properties:
   modes:

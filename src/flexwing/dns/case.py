@@ -64,6 +64,9 @@ CASE_SCHEMA = {
                 "nx": {**_INT, "minimum": 16, "default": 409},
                 "ny": {**_INT, "minimum": 16, "default": 460},
                 "dx_min": {**_POS, "default": 1e-3},
+                # nodes on the plate's edges (`grid.edge_aligned_coordinates`); no default, and
+                # dropped when false, so that the keys of unaligned runs do not change
+                "align_edges": {"type": "boolean"},
             },
             "default": {},
         },
@@ -197,6 +200,8 @@ def validate_case(case: dict) -> dict:
         except (ValueError, TypeError, KeyError) as exc:
             raise CaseError(f"case key 'inputs.{label}': {exc}") from None
     g = data["grid"]
+    if g.get("align_edges") is False:
+        del g["align_edges"]
     ey = g["extent_y"] or g["extent"]
     if g["dx_min"] * (g["nx"] - 1) > g["extent"] * 1.0000001 and g["nx"] > 0:
         raise CaseError("case key 'grid.dx_min': nx * dx_min exceeds grid.extent")

@@ -6,6 +6,16 @@ direction fixes the grid once the extent, the node count and dx_min are given.  
 the leading and trailing edges (x = 0 and x = c), in y the plate's plane (y = 0).  The paper's
 grid (60c x 60c, 409 x 460 cells, dx_min = 1e-3) is this family with g solved for.
 
+Edge-aligned grids (`align_edges`): the nodes of the family above fall at an arbitrary sub-cell
+position relative to the plate's leading and trailing edges, different on every grid.  The
+steady camber lift of the higher modes depends on that phase by several percent (half a cell
+moves mode 3's by 5 %), which shows up in a grid-convergence study as scatter between grids.
+`edge_aligned_coordinates` puts a node exactly on each edge: the chord holds an integer number C
+of cells (the nearest to the unaligned count with the parity that keeps the grid symmetric) and
+each outer part (n - 1 - C)/2; each part has its own stretching g, solved from the analytic cell
+count N(u) = ln(1 + g u / dx_min) / g of the spacing h(u) = dx_min + g u at distance u from the
+nearest edge, and the nodes are u(N) = dx_min (exp(g N) - 1) / g.
+
 Metrics: the solver differentiates in the uniform index coordinate xi and multiplies by
 1/x_xi, where x_xi is computed from the node coordinates with the same 4th-order stencil as the
 solution (consistent metrics), so a uniform flow is preserved exactly.
@@ -13,6 +23,7 @@ solution (consistent metrics), so a uniform flow is preserved exactly.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -55,6 +66,62 @@ def stretched_coordinates(a: float, b: float, n: int, foci, dx_min: float) -> np
     cum *= (n - 1) / cum[-1]
     x = np.interp(np.arange(n, dtype=float), cum, xs)
     x[0], x[-1] = a, b
+    return x
+
+
+def _ramp_g(length: float, cells: float, dx_min: float) -> float:
+    """Stretching g with which `cells` cells of spacing dx_min + g u span `length` (0: uniform)."""
+    if cells * dx_min >= length * (1.0 - 1e-12):
+        return 0.0
+
+    def excess(g: float) -> float:
+        return math.log1p(g * length / dx_min) / g - cells
+
+    return brentq(excess, 1e-12, 1e3, xtol=1e-15, rtol=1e-14)
+
+
+def _ramp_nodes(length: float, cells: int, dx_min: float, g: float) -> np.ndarray:
+    """Distances from the focus of the cells+1 nodes of the ramp h(u) = dx_min + g u."""
+    n = np.arange(cells + 1, dtype=float)
+    if g == 0.0:
+        return n * (length / cells)
+    u = dx_min * np.expm1(g * n) / g
+    u[-1] = length
+    return u
+
+
+def edge_aligned_coordinates(a: float, b: float, n: int, chord: float, dx_min: float) -> np.ndarray:
+    """n nodes on [a, b] (symmetric about chord/2) with nodes exactly at x = 0 and x = chord.
+
+    The chord's cell count C is the one of `stretched_coordinates`, rounded to the nearest integer
+    of the parity of n - 1 that fits (C dx_min <= chord); the spacing is dx_min at both edges.
+    """
+    if abs((a + b) - chord) > 1e-9 * (b - a):
+        raise ValueError("an edge-aligned grid must be symmetric about the mid-chord")
+    if not (a < 0.0 and b > chord):
+        raise ValueError("the grid must contain the chord")
+    x0 = stretched_coordinates(a, b, n, [0.0, chord], dx_min)
+    c0 = float(np.interp(chord, x0, np.arange(n)) - np.interp(0.0, x0, np.arange(n)))
+    parity = (n - 1) % 2
+    cells = int(2 * round((c0 - parity) / 2) + parity)
+    while cells * dx_min > chord * (1.0 + 1e-12):
+        cells -= 2
+    outer = (n - 1 - cells) // 2
+    if cells < 2 or outer < 2:
+        raise ValueError("too few nodes to align the grid with the plate's edges")
+    half = 0.5 * chord
+    g_in = _ramp_g(half, 0.5 * cells, dx_min)
+    g_out = _ramp_g(-a, outer, dx_min)
+    left = -_ramp_nodes(-a, outer, dx_min, g_out)[::-1]  # a ... 0
+    i = np.arange(cells + 1, dtype=float)
+    j = np.minimum(i, cells - i)
+    if g_in == 0.0:
+        u = j * (chord / cells)
+    else:
+        u = dx_min * np.expm1(g_in * j) / g_in
+    inner = np.where(i <= 0.5 * cells, u, chord - u)  # 0 ... chord
+    x = np.concatenate((left, inner[1:], chord - left[::-1][1:]))
+    x[0], x[outer], x[outer + cells], x[-1] = a, 0.0, chord, b
     return x
 
 
@@ -143,13 +210,26 @@ def grid_from_coordinates(x: np.ndarray, y: np.ndarray) -> Grid:
 
 
 def plate_grid(
-    *, extent: float, nx: int, ny: int, dx_min: float, chord: float = 1.0, extent_y=None
+    *,
+    extent: float,
+    nx: int,
+    ny: int,
+    dx_min: float,
+    chord: float = 1.0,
+    extent_y=None,
+    align_edges: bool = False,
 ) -> Grid:
-    """The paper's grid family: plate from x=0 to x=chord at y=0, centred in an extent^2 box."""
+    """The paper's grid family: plate from x=0 to x=chord at y=0, centred in an extent^2 box.
+
+    align_edges: nodes exactly on the leading and trailing edges (`edge_aligned_coordinates`).
+    """
     ey = extent if extent_y is None else extent_y
     xc = 0.5 * chord
-    x = stretched_coordinates(xc - extent / 2, xc + extent / 2, nx, [0.0, chord], dx_min)
-    x = _symmetrise(x, xc)
+    a, b = xc - extent / 2, xc + extent / 2
+    if align_edges:
+        x = edge_aligned_coordinates(a, b, nx, chord, dx_min)
+    else:
+        x = _symmetrise(stretched_coordinates(a, b, nx, [0.0, chord], dx_min), xc)
     y = stretched_coordinates(-ey / 2, ey / 2, ny, [0.0], dx_min)
     y = _symmetrise(y, 0.0)
     return grid_from_coordinates(x, y)

@@ -12,7 +12,12 @@ from .solver import Solver
 def build_grid(case: dict):
     g = case["grid"]
     return plate_grid(
-        extent=g["extent"], nx=g["nx"], ny=g["ny"], dx_min=g["dx_min"], extent_y=g["extent_y"]
+        extent=g["extent"],
+        nx=g["nx"],
+        ny=g["ny"],
+        dx_min=g["dx_min"],
+        extent_y=g["extent_y"],
+        align_edges=g.get("align_edges", False),
     )
 
 
