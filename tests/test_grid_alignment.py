@@ -1,5 +1,7 @@
 """Edge-aligned plate grids: nodes exactly on the leading and trailing edges (grid.align_edges)."""
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 
@@ -8,6 +10,8 @@ from flexwing.dns.gas import Gas
 from flexwing.dns.grid import edge_aligned_coordinates, plate_grid, stretched_coordinates
 from flexwing.dns.run import _baseflow_key
 from flexwing.dns.solver import Solver
+
+ROOT = Path(__file__).resolve().parents[1]
 
 # the default study's grids, the steady-lift families and the paper's grid
 FAMILY = [
@@ -89,3 +93,34 @@ def test_case_key_is_checked_and_false_leaves_the_keys_unchanged():
 def test_aligned_grid_refused_when_nodes_cannot_reach_the_edges():
     with pytest.raises(ValueError, match="symmetric"):
         edge_aligned_coordinates(-10.0, 12.0, 96, 1.0, 0.02)
+
+
+def test_consistent_overlay_puts_edges_on_nodes_and_surfaces_at_whole_cells():
+    """config/steady_consistent.yaml says its grids have nodes on both edges and the plate's
+    surfaces 2, 3 and 4 cells from the plane; check it against the grids it builds."""
+    import yaml
+
+    from flexwing.campaign import load_config, steady_case
+    from flexwing.dns.grid import cells_from_plane, dx_min_placing_surface
+    from flexwing.dns.setup import build_body, build_grid
+
+    config = load_config(
+        ROOT / "config/config.yaml",
+        ROOT / "config/steady_consistent.yaml",
+        schema=ROOT / "workflow/schemas/config.schema.yaml",
+    )[0]
+    text = yaml.safe_load((ROOT / "config/steady_consistent.yaml").read_text())
+    for cells, name in enumerate(text["steady_lift"]["grids"], start=2):
+        case = validate_case(steady_case(config, name, "mode2"))
+        g = build_grid(case)
+        assert np.count_nonzero(g.x == 0.0) == 1 and np.count_nonzero(g.x == 1.0) == 1
+        half = build_body(case, g).h_eff
+        assert half == pytest.approx(0.5 * case["body"]["thickness"])  # not the kernel's limit
+        # the overlay gives dx_min to 6 significant digits: the surface to about 1e-5 cell
+        assert cells_from_plane(g, half) == pytest.approx(cells, abs=1e-4)
+        gc = case["grid"]
+        dx = dx_min_placing_surface(
+            extent=gc["extent"], nx=gc["nx"], ny=gc["ny"], half_thickness=half, cells=cells,
+            align_edges=True,
+        )  # fmt: skip
+        assert gc["dx_min"] == pytest.approx(dx, rel=1e-5)

@@ -245,3 +245,26 @@ def stretched_box_grid(*, extent: float, nx: int, ny: int, dx_min: float, centre
     x = _symmetrise(stretched_coordinates(cx - extent / 2, cx + extent / 2, nx, [cx], dx_min), cx)
     y = _symmetrise(stretched_coordinates(cy - extent / 2, cy + extent / 2, ny, [cy], dx_min), cy)
     return grid_from_coordinates(x, y)
+
+
+def cells_from_plane(grid: Grid, y: float) -> float:
+    """Distance of the height y from the plate's plane in cells: the fractional node index of y
+    counted from the mid-point index (ny - 1)/2, which is the plane y = 0."""
+    j = np.interp(y, grid.y, np.arange(grid.ny, dtype=float))
+    return float(j - 0.5 * (grid.ny - 1))
+
+
+def dx_min_placing_surface(
+    *, extent: float, nx: int, ny: int, half_thickness: float, cells: float, **kw
+) -> float:
+    """The dx_min with which the plate's surface y = half_thickness lies exactly `cells` cells
+    from the plane (`cells_from_plane`); with even ny and integer `cells` it lies half-way
+    between two nodes.  A grid family of fixed thickness built this way sees the surfaces at
+    the same sub-cell position on every grid (config/steady_consistent.yaml)."""
+
+    def miss(dx_min: float) -> float:
+        g = plate_grid(extent=extent, nx=nx, ny=ny, dx_min=dx_min, **kw)
+        return cells_from_plane(g, half_thickness) - cells
+
+    guess = half_thickness / cells
+    return float(brentq(miss, 0.5 * guess, 1.5 * guess, xtol=1e-12))
