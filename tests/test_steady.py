@@ -2,6 +2,7 @@
 steady run of a held plate."""
 
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -219,3 +220,45 @@ def test_momentum_balance_refuses_a_body_outside_its_box():
         s.momentum_balance()
     case = validate_case({**TINY_STEADY, "inputs": {"plunge": {"kind": "constant", "value": 0.1}}})
     assert np.isfinite(build_solver(case).momentum_balance()).all()
+
+
+# config/steady_consistent.yaml's finest triple (s3, s4, s5: 420 x 336, 562 x 448, 700 x 560;
+# local steps, grid sequencing, residual 1e-6), per unit W, 4.28 % plate: Richardson value and
+# observed order (README, "Sub-cell position of the edges and surfaces")
+CONSISTENT_FIT = {"mode2": (2.15045, 1.3169), "mode3": (0.19109, 0.8637)}
+
+
+@pytest.mark.physics
+@pytest.mark.parametrize("label", ["mode2", "mode3"])
+def test_camber_lift_converges_on_the_consistent_family(label, tmp_path):
+    """Check 6, modes 2 and 3: on a grid family with nodes on the edges and the surfaces at whole
+    cells (config/steady_consistent.yaml) the two coarsest grids (s2, s3) approach the
+    Richardson value of the three finest from one side, and s3 lies where the finer triple's
+    convergence law f = f_ext + C h^p, with C set by s2, puts it. Reference: the converged
+    finer-grid fit; tolerance 1 % (measured 0.10 % for mode 2 and 0.21 % for mode 3; the rest
+    is iterative error at residual 1e-6 from another start). On the fixed-thickness family
+    whose grids put edges and surfaces at different sub-cell positions these lifts scattered by
+    7 % and 20 %, and no such law held."""
+    from flexwing.campaign import load_config, steady_case
+
+    root = Path(__file__).resolve().parents[1]
+    config = load_config(
+        root / "config/config.yaml",
+        root / "config/steady_consistent.yaml",
+        schema=root / "workflow/schemas/config.schema.yaml",
+    )[0]
+    values, h, initial = [], [], None
+    for name in ("c428_s2", "c428_s3"):
+        case = steady_case(config, name, label)
+        case["run"]["progress_seconds"] = 60.0
+        ds = run_steady(case, tmp_path / f"{name}.nc", initial=initial)
+        values.append(steady_coefficients(ds)["coefficient"])
+        h.append(ds.attrs["grid_dx_min"])
+        initial = tmp_path / f"{name}.nc"
+    ref, p = CONSISTENT_FIT[label]
+    (s2, s3), (h2, h3) = values, h
+    predicted = ref + (s2 - ref) * (h3 / h2) ** p
+    print(f"{label}: s2 {s2:.5f}, s3 {s3:.5f} (law {predicted:.5f}), reference {ref:.5f}")
+    assert np.sign(s2 - ref) == np.sign(s3 - ref)  # monotone: both on one side
+    assert abs(s3 - ref) < abs(s2 - ref)
+    assert s3 == pytest.approx(predicted, rel=0.01)

@@ -4,6 +4,7 @@ A case is a plain mapping (a YAML file read with `yaml.safe_load`):
 
     flow:     {reynolds: 100, mach: 0.2, prandtl: 0.72, gamma: 1.4}
     grid:     {extent: 60, nx: 409, ny: 460, dx_min: 0.001}          # paper grid
+              (optional align_edges: true puts a node on each edge, `grid.plate_grid`)
     body:     {thickness: 0.009, kernel_width: 2.0, pitch_axis: 0.25, bdim_order: 1}
     inputs:   {mode1: {kind: linear_ramp, w_max: 0.0017453, a: 1000, t1: 0.01, t2: 0.011}}
     time:     {t_end: 20, cfl: 1.2, fourier: 0.4, dt_output: 0.001}
