@@ -15,6 +15,9 @@ of cells (the nearest to the unaligned count with the parity that keeps the grid
 each outer part (n - 1 - C)/2; each part has its own stretching g, solved from the analytic cell
 count N(u) = ln(1 + g u / dx_min) / g of the spacing h(u) = dx_min + g u at distance u from the
 nearest edge, and the nodes are u(N) = dx_min (exp(g N) - 1) / g.
+The surfaces' sub-cell position in y matters as much (half a cell moves modes 2 and 3 by
+7-8 %); `dx_min_placing_surface` solves the dx_min that puts them at a whole number of cells
+from the plane, so that a fixed-thickness family is geometrically consistent.
 
 Metrics: the solver differentiates in the uniform index coordinate xi and multiplies by
 1/x_xi, where x_xi is computed from the node coordinates with the same 4th-order stencil as the
