@@ -120,7 +120,6 @@ def test_consistent_overlay_puts_edges_on_nodes_and_surfaces_at_whole_cells():
         assert cells_from_plane(g, half) == pytest.approx(cells, abs=1e-4)
         gc = case["grid"]
         dx = dx_min_placing_surface(
-            extent=gc["extent"], nx=gc["nx"], ny=gc["ny"], half_thickness=half, cells=cells,
-            align_edges=True,
-        )  # fmt: skip
+            extent=gc["extent"], ny=gc["ny"], half_thickness=half, cells=cells
+        )
         assert gc["dx_min"] == pytest.approx(dx, rel=1e-5)

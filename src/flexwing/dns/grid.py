@@ -83,14 +83,12 @@ def _ramp_g(length: float, cells: float, dx_min: float) -> float:
     return brentq(excess, 1e-12, 1e3, xtol=1e-15, rtol=1e-14)
 
 
-def _ramp_nodes(length: float, cells: int, dx_min: float, g: float) -> np.ndarray:
-    """Distances from the focus of the cells+1 nodes of the ramp h(u) = dx_min + g u."""
-    n = np.arange(cells + 1, dtype=float)
+def _ramp_distance(cells, dx_min: float, g: float, uniform_step: float) -> np.ndarray:
+    """Distance from the focus after `cells` cells of the ramp h(u) = dx_min + g u
+    (`uniform_step` per cell when g = 0)."""
     if g == 0.0:
-        return n * (length / cells)
-    u = dx_min * np.expm1(g * n) / g
-    u[-1] = length
-    return u
+        return cells * uniform_step
+    return dx_min * np.expm1(g * cells) / g
 
 
 def edge_aligned_coordinates(a: float, b: float, n: int, chord: float, dx_min: float) -> np.ndarray:
@@ -115,13 +113,9 @@ def edge_aligned_coordinates(a: float, b: float, n: int, chord: float, dx_min: f
     half = 0.5 * chord
     g_in = _ramp_g(half, 0.5 * cells, dx_min)
     g_out = _ramp_g(-a, outer, dx_min)
-    left = -_ramp_nodes(-a, outer, dx_min, g_out)[::-1]  # a ... 0
+    left = -_ramp_distance(np.arange(outer + 1.0), dx_min, g_out, -a / outer)[::-1]  # a ... 0
     i = np.arange(cells + 1, dtype=float)
-    j = np.minimum(i, cells - i)
-    if g_in == 0.0:
-        u = j * (chord / cells)
-    else:
-        u = dx_min * np.expm1(g_in * j) / g_in
+    u = _ramp_distance(np.minimum(i, cells - i), dx_min, g_in, chord / cells)
     inner = np.where(i <= 0.5 * cells, u, chord - u)  # 0 ... chord
     x = np.concatenate((left, inner[1:], chord - left[::-1][1:]))
     x[0], x[outer], x[outer + cells], x[-1] = a, 0.0, chord, b
@@ -233,9 +227,12 @@ def plate_grid(
         x = edge_aligned_coordinates(a, b, nx, chord, dx_min)
     else:
         x = _symmetrise(stretched_coordinates(a, b, nx, [0.0, chord], dx_min), xc)
-    y = stretched_coordinates(-ey / 2, ey / 2, ny, [0.0], dx_min)
-    y = _symmetrise(y, 0.0)
-    return grid_from_coordinates(x, y)
+    return grid_from_coordinates(x, _plate_y(ey, ny, dx_min))
+
+
+def _plate_y(extent_y: float, ny: int, dx_min: float) -> np.ndarray:
+    """The y nodes of `plate_grid`: refined toward the plate's plane, mirror-symmetric."""
+    return _symmetrise(stretched_coordinates(-extent_y / 2, extent_y / 2, ny, [0.0], dx_min), 0.0)
 
 
 def uniform_grid(*, x0: float, x1: float, nx: int, y0: float, y1: float, ny: int) -> Grid:
@@ -253,21 +250,26 @@ def stretched_box_grid(*, extent: float, nx: int, ny: int, dx_min: float, centre
 def cells_from_plane(grid: Grid, y: float) -> float:
     """Distance of the height y from the plate's plane in cells: the fractional node index of y
     counted from the mid-point index (ny - 1)/2, which is the plane y = 0."""
-    j = np.interp(y, grid.y, np.arange(grid.ny, dtype=float))
-    return float(j - 0.5 * (grid.ny - 1))
+    return _cells_from_plane(grid.y, y)
+
+
+def _cells_from_plane(ys: np.ndarray, y: float) -> float:
+    j = np.interp(y, ys, np.arange(ys.size, dtype=float))
+    return float(j - 0.5 * (ys.size - 1))
 
 
 def dx_min_placing_surface(
-    *, extent: float, nx: int, ny: int, half_thickness: float, cells: float, **kw
+    *, extent: float, ny: int, half_thickness: float, cells: float, extent_y=None
 ) -> float:
     """The dx_min with which the plate's surface y = half_thickness lies exactly `cells` cells
     from the plane (`cells_from_plane`); with even ny and integer `cells` it lies half-way
     between two nodes.  A grid family of fixed thickness built this way sees the surfaces at
     the same sub-cell position on every grid (config/steady_consistent.yaml)."""
 
-    def miss(dx_min: float) -> float:
-        g = plate_grid(extent=extent, nx=nx, ny=ny, dx_min=dx_min, **kw)
-        return cells_from_plane(g, half_thickness) - cells
+    ey = extent if extent_y is None else extent_y
+
+    def miss(dx_min: float) -> float:  # only the y nodes depend on it here
+        return _cells_from_plane(_plate_y(ey, ny, dx_min), half_thickness) - cells
 
     guess = half_thickness / cells
     return float(brentq(miss, 0.5 * guess, 1.5 * guess, xtol=1e-12))
