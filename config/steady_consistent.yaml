@@ -12,6 +12,7 @@
 body: {thickness: 0.042768, kernel_width: 2.0, pitch_axis: 0.25, bdim_order: 1}
 baseflow: {local_time_step: true}
 steady_lift:
+  study: consistent  # table results/tables/steady_lift_consistent.csv, figure likewise
   mach: 0.2
   inputs: {pitch: null, mode1: null, mode2: 0.0017453, mode3: 0.0017453}  # null: not run
   sequence: true

@@ -5,12 +5,13 @@
 # the body is the one of the default study's 400 x 320 run, and on the two finer grids the
 # plate is resolved by 5.7 and 8 cells. The grid names carry the thickness, so the files do not
 # collide with the other studies' (results/steady_lift/t3_*/mode1.nc); the table
-# results/tables/steady_lift.csv is rewritten for these grids. Local time steps and
+# is results/tables/steady_lift_thickness.csv. Local time steps and
 # grid sequencing; about 30 min on 2 cores. For the 4.28 % family use thickness 0.042768 on
 # the 282 x 226, 400 x 320 and 566 x 452 grids (README, "Steady lift").
 body: {thickness: 0.030185, kernel_width: 2.0, pitch_axis: 0.25, bdim_order: 1}
 baseflow: {local_time_step: true}
 steady_lift:
+  study: thickness  # table results/tables/steady_lift_thickness.csv, figure likewise
   mach: 0.2
   inputs: {pitch: null, mode1: 0.0017453, mode2: null, mode3: null}  # null: not run
   sequence: true

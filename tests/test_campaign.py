@@ -174,6 +174,7 @@ def test_wildcard_lookup_refuses_unknown_tags(default):
         ({"steady_lift": {"inputs": {"plunge": 0.01}}}, "plunge"),
         ({"steady_lift": {"inputs": {"mode1": 0.0}}}, "mode1"),
         ({"steady_lift": {"grids": {"a": {}, "b": {}}}}, "grids"),
+        ({"steady_lift": {"study": "../tables/x"}}, "../tables/x"),  # names an output file
         ({"body": {"bdim_order": 2}}, "bdim_order"),
     ],
 )

@@ -95,6 +95,15 @@ def test_steady_lift_grid_sequencing_chains_the_grids():
     check(counts, {"steady_run": 1})
 
 
+def test_an_overlay_that_names_its_study_gets_its_own_table():
+    """steady_lift.study: config/steady_consistent.yaml's table is steady_lift_consistent.csv,
+    so it does not overwrite the default study's steady_lift.csv."""
+    args = ("--configfile", "config/steady_consistent.yaml")
+    assert job_counts("results/tables/steady_lift_consistent.csv", *args)["steady_lift"] == 1
+    proc = dry_run("results/tables/steady_lift.csv", *args)  # no rule writes it now
+    assert proc.returncode != 0 and "steady_lift.csv" in proc.stdout + proc.stderr
+
+
 @pytest.mark.parametrize(
     "arg, key",
     [("mach=[0.9]", "mach"), ("typo_key=1", "typo_key"), ("modes=[0]", "modes")],

@@ -188,7 +188,7 @@ def test_steady_lift_with_grid_sequencing(tmp_path):
     grids = "{a: {nx: 40, ny: 34, dx_min: 0.07}, b: {nx: 48, ny: 40, dx_min: 0.05}, " \
         "c: {nx: 56, ny: 46, dx_min: 0.04}}"  # fmt: skip
     study = (
-        "steady_lift={sequence: true, grids: " + grids + ", "
+        "steady_lift={study: seq, sequence: true, grids: " + grids + ", "
         "inputs: {pitch: null, mode2: null, mode3: null}}"
     )
     proc = snakemake(tmp_path, "steady_lift", "--cores", "2", "--config", study)
@@ -200,6 +200,8 @@ def test_steady_lift_with_grid_sequencing(tmp_path):
     assert starts["a"][0] == "impulsive start"
     assert starts["b"] == ("mode1.nc", starts["b"][1]) and starts["b"][1].startswith("40 x 34")
     assert starts["c"][1].startswith("48 x 40")
-    table = pd.read_csv(tmp_path / "results/tables/steady_lift.csv")
+    table = pd.read_csv(tmp_path / "results/tables/steady_lift_seq.csv")
+    assert (tmp_path / "results/figures/steady_lift_seq.png").is_file()
+    assert not (tmp_path / "results/tables/steady_lift.csv").exists()
     assert list(table["input"]) == ["mode1"]
     assert "c_iterative_change" in table.columns

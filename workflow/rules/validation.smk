@@ -121,6 +121,11 @@ rule grid_convergence:
         "../scripts/grid_convergence.py"
 
 
+# the table and figure of the steady study: steady_lift.csv, or steady_lift_{study}.csv for an
+# overlay that names its study
+STEADY_STUDY = "_".join(filter(None, ["steady_lift", config["steady_lift"]["study"]]))
+
+
 rule steady_lift:
     input:
         runs=expand(
@@ -130,18 +135,18 @@ rule steady_lift:
         ),
     output:
         table=report(
-            f"{TAB}/steady_lift.csv",
+            f"{TAB}/{STEADY_STUDY}.csv",
             caption=f"{CAPTION}/steady_lift.rst",
             category="Grid convergence",
         ),
         png=report(
-            f"{FIG}/steady_lift.png",
+            f"{FIG}/{STEADY_STUDY}.png",
             caption=f"{CAPTION}/steady_lift.rst",
             category="Grid convergence",
         ),
-        pdf=f"{FIG}/steady_lift.pdf",
+        pdf=f"{FIG}/{STEADY_STUDY}.pdf",
     log:
-        f"{LOGS}/tables/steady_lift.log",
+        f"{LOGS}/tables/{STEADY_STUDY}.log",
     conda:
         "../../envs/flexwing.yaml"
     params:

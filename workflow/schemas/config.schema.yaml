@@ -369,6 +369,16 @@ properties:
         description: >
           grid sequencing: each grid's run starts from the converged flow of the grid listed
           before it (list the grids coarsest first); the runs of one input then go in series
+      study:
+        oneOf:
+          - $ref: "#/$defs/name"
+          - type: "null"
+        default: null
+        description: >
+          name of the study (overlays): its table and figure are
+          results/tables/steady_lift_{study}.csv and results/figures/steady_lift_{study}.png/.pdf,
+          so studies on other grids do not overwrite each other's (null: steady_lift.csv and
+          steady_lift.png). The runs stay in results/steady_lift/{grid}/{input}.nc.
       grids:
         description: "grids of the study (null: those of grid_convergence)"
         oneOf:
