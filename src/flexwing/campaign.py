@@ -77,6 +77,8 @@ INPUT_PATTERN = r"mode[1-9][0-9]*|pitch|plunge"
 NAME_PATTERN = r"[A-Za-z][A-Za-z0-9_-]*"
 #: Tags of numbers in file names (Mach numbers, frequencies).
 TAG_PATTERN = r"[0-9]+(\.[0-9]+)?"
+# one steady run of check 6 (rule steady_run's output, rule steady_lift's input)
+STEADY_RUN = "results/steady_lift/{grid}/{input}.nc"
 
 
 class ConfigError(ValueError):
@@ -464,7 +466,7 @@ def steady_initial(config: Mapping, grid: str, label: str) -> str | None:
     i = names.index(grid)
     if not config["steady_lift"].get("sequence") or i == 0:
         return None
-    return f"results/steady_lift/{names[i - 1]}/{label}.nc"
+    return STEADY_RUN.format(grid=names[i - 1], input=label)
 
 
 def steady_case(config: Mapping, grid: str, label: str) -> dict:

@@ -141,7 +141,7 @@ rule steady_run:
     input:
         unpack(steady_initial),
     output:
-        "results/steady_lift/{grid}/{input}.nc",
+        campaign.STEADY_RUN,
     log:
         f"{LOGS}/steady_lift/{{grid}}/{{input}}.log",
     benchmark:

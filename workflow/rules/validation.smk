@@ -129,7 +129,7 @@ STEADY_STUDY = "_".join(filter(None, ["steady_lift", config["steady_lift"]["stud
 rule steady_lift:
     input:
         runs=expand(
-            "results/steady_lift/{grid}/{input}.nc",
+            campaign.STEADY_RUN,
             grid=campaign.steady_grid_names(config),
             input=campaign.steady_labels(config),
         ),
