@@ -95,9 +95,11 @@ def test_aligned_grid_refused_when_nodes_cannot_reach_the_edges():
         edge_aligned_coordinates(-10.0, 12.0, 96, 1.0, 0.02)
 
 
-def test_consistent_overlay_puts_edges_on_nodes_and_surfaces_at_whole_cells():
-    """config/steady_consistent.yaml says its grids have nodes on both edges and the plate's
-    surfaces 2, 3 and 4 cells from the plane; check it against the grids it builds."""
+@pytest.mark.parametrize("overlay", ["steady_consistent.yaml", "steady_consistent_t3.yaml"])
+def test_consistent_overlay_puts_edges_on_nodes_and_surfaces_at_whole_cells(overlay):
+    """The consistent overlays (4.28 % and 3.0 % plates) say their grids have nodes on both
+    edges and the plate's surfaces 2, 3, 4, ... cells from the plane; check it against the grids
+    they build."""
     import yaml
 
     from flexwing.campaign import load_config, steady_case
@@ -106,10 +108,10 @@ def test_consistent_overlay_puts_edges_on_nodes_and_surfaces_at_whole_cells():
 
     config = load_config(
         ROOT / "config/config.yaml",
-        ROOT / "config/steady_consistent.yaml",
+        ROOT / "config" / overlay,
         schema=ROOT / "workflow/schemas/config.schema.yaml",
     )[0]
-    text = yaml.safe_load((ROOT / "config/steady_consistent.yaml").read_text())
+    text = yaml.safe_load((ROOT / "config" / overlay).read_text())
     for cells, name in enumerate(text["steady_lift"]["grids"], start=2):
         case = validate_case(steady_case(config, name, "mode2"))
         g = build_grid(case)
