@@ -149,7 +149,7 @@ def test_steady_file_is_self_describing(pitched):
 def test_steady_table_rows(pitched, tmp_path):
     up, _ = pitched
     runs = {}
-    for g, f in (("a", 1.0), ("b", 1.2), ("c", 1.44)):
+    for g, f in (("a", 1.0), ("b", 1.2), ("c", 1.44), ("d", 1.728)):
         ds = up.copy()
         ds.attrs = {
             **up.attrs,
@@ -164,10 +164,14 @@ def test_steady_table_rows(pitched, tmp_path):
     assert row["extrapolated"] == pytest.approx(
         up.attrs["cl_cv"] / up.attrs["input_pitch"], rel=1e-6
     )
+    # a pure h^2 law: the first- plus second-order fit is exact on four grids, with a = 0
+    assert row["mixed_extrapolated"] == pytest.approx(row["extrapolated"], rel=1e-9)
+    assert row["mixed_sigma"] < 1e-12 and abs(row["mixed_holdout_error"]) < 1e-12
+    assert abs(row["mixed_a"]) < 1e-9
     assert row["inviscid"] == pytest.approx(flat_plate_slope(0.2))
-    fig = plots.steady_lift_figure(table, ["a", "b", "c"])
+    fig = plots.steady_lift_figure(table, ["a", "b", "c", "d"])
     (ax,) = fig.axes
-    assert len(ax.lines) == 3  # momentum balance, kernel, Richardson
+    assert len(ax.lines) == 5  # momentum balance, kernel, Richardson, the fit and its h = 0 end
     paths = plots.save_figure(fig, tmp_path / "s.png", tmp_path / "s.pdf")
     assert all(p.stat().st_size > 0 for p in paths)
 

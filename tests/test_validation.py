@@ -203,6 +203,41 @@ def test_grid_convergence_known_order():
     assert not gc3["monotone"] and math.isnan(gc3["order"])
 
 
+def test_mixed_order_extrapolation_recovers_a_first_plus_second_order_law():
+    """f = f0 + a h + b h^2 with a and b of opposite sign (as in the steady camber lift):
+    the fit returns f0, a, b exactly; a single power law sees a false low order there."""
+    h = np.array([0.0104, 0.0069, 0.0052, 0.0041])
+    f = 1.83 + 17.0 * h - 615.0 * h**2
+    fit = validation.mixed_order_extrapolation(f, h)
+    assert fit["extrapolated"] == pytest.approx(1.83, abs=1e-12)
+    assert fit["a"] == pytest.approx(17.0, rel=1e-8) and fit["b"] == pytest.approx(-615, rel=1e-8)
+    assert fit["sigma"] < 1e-12 and abs(fit["holdout_error"]) < 1e-12
+    assert fit["gci_fine"] == pytest.approx(1.25 * abs(f[-1] - 1.83) / f[-1], rel=1e-9)
+    assert validation.grid_convergence(f[1:], h[1:])["order"] < 0.5  # the false low order
+
+
+def test_mixed_order_extrapolation_reports_misfit_and_holdout():
+    """Noise on a 5-grid sequence shows up in sigma; the holdout is the finest value predicted
+    by the law fitted to the coarser grids alone (a check the finest grid can fail)."""
+    rng = np.random.default_rng(1)
+    h = np.array([0.02, 0.015, 0.01, 0.0075, 0.005])
+    f = 2.0 - 3.0 * h + 40.0 * h**2 + 1e-3 * rng.standard_normal(h.size)
+    fit = validation.mixed_order_extrapolation(f, h)
+    assert 1e-4 < fit["sigma"] < 1e-2
+    assert fit["extrapolated"] == pytest.approx(2.0, abs=3 * fit["extrapolated_stderr"] + 1e-3)
+    coarse = validation.mixed_order_extrapolation(f[:-1], h[:-1])
+    predicted = coarse["extrapolated"] + coarse["a"] * h[-1] + coarse["b"] * h[-1] ** 2
+    assert fit["holdout_error"] == pytest.approx(f[-1] - predicted, rel=1e-12)
+    # the grids may come in any order
+    again = validation.mixed_order_extrapolation(f[::-1], h[::-1])
+    assert again["extrapolated"] == pytest.approx(fit["extrapolated"], rel=1e-12)
+    assert again["holdout_error"] == pytest.approx(fit["holdout_error"], rel=1e-9)
+    with pytest.raises(ValueError, match="three grids"):
+        validation.mixed_order_extrapolation(f[:2], h[:2])
+    three = validation.mixed_order_extrapolation(f[:3], h[:3])  # exactly determined
+    assert math.isnan(three["sigma"]) and math.isnan(three["holdout_error"])
+
+
 def test_summary_table_has_every_error_and_pass_flags():
     model = fixture_model()
     omegas = [1.0, 2.0]

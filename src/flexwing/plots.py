@@ -423,7 +423,8 @@ def grid_convergence_figure(runs: Mapping[str, xr.Dataset], table):
 
 def steady_lift_figure(table, grids: Sequence[str]):
     """Steady C_L per unit input against dx_min (momentum balance and body kernel), per input;
-    the Richardson value is drawn where the GCI of the finest grid is below 50 %."""
+    the Richardson value is drawn where the GCI of the finest grid is below 50 %, and on four
+    grids or more the first- plus second-order fit down to h = 0."""
     rows = list(table.to_dict("records"))
     ncol = min(len(rows), 2)
     nrow = math.ceil(len(rows) / ncol)
@@ -439,9 +440,19 @@ def steady_lift_figure(table, grids: Sequence[str]):
             ext, gci = row.get("extrapolated", np.nan), row.get("gci_fine", np.nan)
             if np.isfinite(ext) and np.isfinite(gci) and gci < 0.5:
                 ax.axhline(ext, color="0.5", lw=0.6, ls=":", label="Richardson")
+            if np.isfinite(row.get("mixed_sigma", np.nan)):  # four grids or more
+                hh = np.linspace(0.0, h.max(), 60)
+                f0, a, b = row["mixed_extrapolated"], row["mixed_a"], row["mixed_b"]
+                ax.plot(
+                    hh, f0 + a * hh + b * hh**2, color="C2", lw=0.8, label="$f_0 + a h + b h^2$"
+                )
+                ax.plot([0.0], [f0], "D", color="C2", ms=3, clip_on=False)
             unit = "per rad" if row["input"] == "pitch" else "per unit $W$"
             ax.set_title(f"{_label(row['input'])} (thin airfoil {row['inviscid']:+.2f})")
-            ax.set_xticks(h, [f"{v:.4f}" for v in h])
+            if np.isfinite(row.get("mixed_sigma", np.nan)):
+                ax.set_xlim(left=0.0)  # the fit runs to h = 0: plain ticks, not one per grid
+            else:
+                ax.set_xticks(h, [f"{v:.4f}" for v in h])
             ax.set_xlabel(r"$\Delta x_{\min}$")
             ax.set_ylabel(f"$C_L$ {unit}")
         for ax in list(axes.flat)[len(rows) :]:

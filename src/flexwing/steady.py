@@ -23,7 +23,7 @@ from collections.abc import Mapping, Sequence
 
 from scipy import integrate, special
 
-from .validation import grid_convergence
+from .validation import grid_convergence, mixed_order_extrapolation
 
 
 def prandtl_glauert(mach: float) -> float:
@@ -98,7 +98,9 @@ def steady_coefficients(ds) -> dict:
 
 def steady_table(runs: Mapping[str, Sequence]):
     """One row per held input: C_L per unit input on every grid (momentum balance and body
-    kernel), observed order, Richardson extrapolation, GCI, and the inviscid reference.
+    kernel), observed order, Richardson extrapolation, GCI, the first- plus second-order fit
+    (`mixed_*`, :func:`flexwing.validation.mixed_order_extrapolation`; its misfit and holdout
+    need four grids or more), and the inviscid reference.
 
     ``runs``: grid name -> iterable of `run_steady` datasets on that grid.
     """
@@ -130,6 +132,15 @@ def steady_table(runs: Mapping[str, Sequence]):
                 extrapolated=gc["extrapolated"],
                 gci_fine=gc["gci_fine"],
                 monotone=gc["monotone"],
+            )
+            mixed = mixed_order_extrapolation(vals, h)  # f0 + a h + b h^2 over every grid
+            row.update(
+                mixed_extrapolated=mixed["extrapolated"],
+                mixed_stderr=mixed["extrapolated_stderr"],
+                mixed_a=mixed["a"],
+                mixed_b=mixed["b"],
+                mixed_sigma=mixed["sigma"],
+                mixed_holdout_error=mixed["holdout_error"],
             )
         row["inviscid"] = inviscid_reference(label, row["mach"])
         rows.append(row)

@@ -39,6 +39,7 @@ __all__ = [
     "summary_table",
     "grid_convergence",
     "grid_convergence_table",
+    "mixed_order_extrapolation",
 ]
 
 
@@ -405,6 +406,62 @@ def grid_convergence(values: Sequence[float], h: Sequence[float], safety: float 
     out.update(order=float(p), extrapolated=float(f_ext), gci_fine=float(gci), monotone=True)
     out["rel_error"] = [float((x - f_ext) / f_ext) if f_ext != 0 else math.nan for x in v]
     return out
+
+
+def mixed_order_extrapolation(
+    values: Sequence[float], h: Sequence[float], safety: float = 1.25
+) -> dict:
+    """Least-squares fit f = f0 + a h + b h^2 over every grid (Eca & Hoekstra 2014, J. Comput.
+    Phys. 262, 104: their first- plus second-order error form).
+
+    This is the error expansion of a scheme whose leading error is first order (the
+    first-order BDIM) with a second-order term behind it. Where a and b have opposite signs the
+    two terms cancel on coarse grids, and a single power law through three grids
+    (:func:`grid_convergence`) then reports a false low order that drifts between triples.
+    ``values`` on grids of spacing ``h``, any order, at least three. Returns ``extrapolated``
+    (f0), ``extrapolated_stderr`` (from the fit's covariance), ``a``, ``b``, ``sigma`` (rms
+    misfit over n - 3 degrees of freedom), ``holdout_error`` (the finest value minus the one
+    the law fitted to the other grids predicts for it: a check the finest grid can fail),
+    ``gci_fine`` = safety |f_fine - f0| / |f_fine|, and ``rel_error`` of every grid against f0.
+    With three grids the fit is exact and sigma, the stderr and the holdout are NaN.
+    """
+    h = np.asarray(h, float)
+    v = np.asarray(values, float)
+    if h.size < 3 or h.size != v.size:
+        raise ValueError("need at least three grids, one value per grid")
+    scale = h.max()  # fit in h / h_max: the normal matrix stays well conditioned
+
+    def fit(hh, vv):
+        m = np.stack([np.ones_like(hh), hh / scale, (hh / scale) ** 2], axis=1)
+        coef = np.linalg.lstsq(m, vv, rcond=None)[0]
+        return m, coef
+
+    m, coef = fit(h, v)
+    f0, a, b = coef[0], coef[1] / scale, coef[2] / scale**2
+    resid = v - m @ coef
+    dof = h.size - 3
+    fine = int(np.argmin(h))
+    sigma = stderr = holdout = math.nan
+    if dof > 0:
+        sigma = float(np.sqrt(resid @ resid / dof))
+        stderr = float(sigma * np.sqrt(np.linalg.inv(m.T @ m)[0, 0]))
+        rest = np.arange(h.size) != fine
+        mr, cr = fit(h[rest], v[rest])
+        x = h[fine] / scale
+        holdout = float(v[fine] - (cr[0] + cr[1] * x + cr[2] * x**2))
+    f_fine = v[fine]
+    return {
+        "h": h.tolist(),
+        "values": v.tolist(),
+        "extrapolated": float(f0),
+        "extrapolated_stderr": stderr,
+        "a": float(a),
+        "b": float(b),
+        "sigma": sigma,
+        "holdout_error": holdout,
+        "gci_fine": float(safety * abs(f_fine - f0) / abs(f_fine)) if f_fine != 0 else math.nan,
+        "rel_error": [float((x - f0) / f0) if f0 != 0 else math.nan for x in v],
+    }
 
 
 def _grid_attr(ds: xr.Dataset, key: str) -> float:
