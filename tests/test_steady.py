@@ -226,23 +226,30 @@ def test_momentum_balance_refuses_a_body_outside_its_box():
     assert np.isfinite(build_solver(case).momentum_balance()).all()
 
 
-# config/steady_consistent.yaml's finest triple (s3, s4, s5: 420 x 336, 562 x 448, 700 x 560;
-# local steps, grid sequencing, residual 1e-6), per unit W, 4.28 % plate: Richardson value and
-# observed order (README, "Sub-cell position of the edges and surfaces")
-CONSISTENT_FIT = {"mode2": (2.15045, 1.3169), "mode3": (0.19109, 0.8637)}
+# config/steady_consistent.yaml's four grids (s2-s5: 282 x 226 to 700 x 560; local steps, grid
+# sequencing, residual 1e-6), per unit W, 4.28 % plate: the first- plus second-order law
+# f0 + a h + b h^2 fitted to all four (validation.mixed_order_extrapolation; README, "Sub-cell
+# position of the edges and surfaces"). Misfit 2e-6 to 3.4e-4; the law fitted to s2-s4 predicts
+# s5 to 0.011 / 0.040 / 0.002 %.
+CONSISTENT_LAW = {
+    "mode1": (1.82768, 17.043, -614.8),
+    "mode2": (2.16397, -13.270, -231.9),
+    "mode3": (0.19664, 13.569, -153.2),
+}
 
 
 @pytest.mark.physics
-@pytest.mark.parametrize("label", ["mode2", "mode3"])
+@pytest.mark.parametrize("label", ["mode1", "mode2", "mode3"])
 def test_camber_lift_converges_on_the_consistent_family(label, tmp_path):
-    """Check 6, modes 2 and 3: on a grid family with nodes on the edges and the surfaces at whole
-    cells (config/steady_consistent.yaml) the two coarsest grids (s2, s3) approach the
-    Richardson value of the three finest from one side, and s3 lies where the finer triple's
-    convergence law f = f_ext + C h^p, with C set by s2, puts it. Reference: the converged
-    finer-grid fit; tolerance 1 % (measured 0.10 % for mode 2 and 0.21 % for mode 3; the rest
-    is iterative error at residual 1e-6 from another start). On the fixed-thickness family
-    whose grids put edges and surfaces at different sub-cell positions these lifts scattered by
-    7 % and 20 %, and no such law held."""
+    """Check 6, modes 1-3: on a grid family with nodes on the edges and the surfaces at whole
+    cells (config/steady_consistent.yaml) the two coarsest grids (s2, s3), run here from an
+    impulsive start and by sequencing, lie on the convergence law f0 + a h + b h^2 of the
+    four-grid study, and s3 is nearer its limit f0 than s2. Reference: the converged
+    four-grid fit (its limit f0 is the grid-converged lift of the 4.28 % plate); tolerance
+    0.5 % of the value. Measured: misfit at most 0.015 %, iterative error from another start
+    2e-4. The sub-cell-position errors the test must catch are 0.3-8 % (README), and on the
+    fixed-thickness family, whose grids put edges and surfaces at different sub-cell
+    positions, modes 2 and 3 scattered by 7 % and 20 % and no such law held."""
     from flexwing.campaign import load_config, steady_case
 
     root = Path(__file__).resolve().parents[1]
@@ -251,18 +258,16 @@ def test_camber_lift_converges_on_the_consistent_family(label, tmp_path):
         root / "config/steady_consistent.yaml",
         schema=root / "workflow/schemas/config.schema.yaml",
     )[0]
-    values, h, initial = [], [], None
+    f0, a, b = CONSISTENT_LAW[label]
+    values, initial = [], None
     for name in ("c428_s2", "c428_s3"):
         case = steady_case(config, name, label)
         case["run"]["progress_seconds"] = 60.0
         ds = run_steady(case, tmp_path / f"{name}.nc", initial=initial)
-        values.append(steady_coefficients(ds)["coefficient"])
-        h.append(ds.attrs["grid_dx_min"])
+        value, h = steady_coefficients(ds)["coefficient"], ds.attrs["grid_dx_min"]
+        law = f0 + a * h + b * h**2
+        print(f"{label} {name}: {value:.5f}, law {law:.5f}, limit {f0:.5f}")
+        assert value == pytest.approx(law, rel=0.005)
+        values.append(value)
         initial = tmp_path / f"{name}.nc"
-    ref, p = CONSISTENT_FIT[label]
-    (s2, s3), (h2, h3) = values, h
-    predicted = ref + (s2 - ref) * (h3 / h2) ** p
-    print(f"{label}: s2 {s2:.5f}, s3 {s3:.5f} (law {predicted:.5f}), reference {ref:.5f}")
-    assert np.sign(s2 - ref) == np.sign(s3 - ref)  # monotone: both on one side
-    assert abs(s3 - ref) < abs(s2 - ref)
-    assert s3 == pytest.approx(predicted, rel=0.01)
+    assert abs(values[1] - f0) < abs(values[0] - f0)  # monotone toward the limit
