@@ -446,7 +446,7 @@ def mixed_order_extrapolation(
         sigma = float(np.sqrt(resid @ resid / dof))
         stderr = float(sigma * np.sqrt(np.linalg.inv(m.T @ m)[0, 0]))
         rest = np.arange(h.size) != fine
-        mr, cr = fit(h[rest], v[rest])
+        _, cr = fit(h[rest], v[rest])
         x = h[fine] / scale
         holdout = float(v[fine] - (cr[0] + cr[1] * x + cr[2] * x**2))
     f_fine = v[fine]
