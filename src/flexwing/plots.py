@@ -440,7 +440,8 @@ def steady_lift_figure(table, grids: Sequence[str]):
             ext, gci = row.get("extrapolated", np.nan), row.get("gci_fine", np.nan)
             if np.isfinite(ext) and np.isfinite(gci) and gci < 0.5:
                 ax.axhline(ext, color="0.5", lw=0.6, ls=":", label="Richardson")
-            if np.isfinite(row.get("mixed_sigma", np.nan)):  # four grids or more
+            fitted = np.isfinite(row.get("mixed_sigma", np.nan))  # four grids or more
+            if fitted:
                 hh = np.linspace(0.0, h.max(), 60)
                 f0, a, b = row["mixed_extrapolated"], row["mixed_a"], row["mixed_b"]
                 ax.plot(
@@ -449,7 +450,7 @@ def steady_lift_figure(table, grids: Sequence[str]):
                 ax.plot([0.0], [f0], "D", color="C2", ms=3, clip_on=False)
             unit = "per rad" if row["input"] == "pitch" else "per unit $W$"
             ax.set_title(f"{_label(row['input'])} (thin airfoil {row['inviscid']:+.2f})")
-            if np.isfinite(row.get("mixed_sigma", np.nan)):
+            if fitted:
                 ax.set_xlim(left=0.0)  # the fit runs to h = 0: plain ticks, not one per grid
             else:
                 ax.set_xticks(h, [f"{v:.4f}" for v in h])
