@@ -469,6 +469,13 @@ def steady_initial(config: Mapping, grid: str, label: str) -> str | None:
     return STEADY_RUN.format(grid=names[i - 1], input=label)
 
 
+def steady_study_name(config: Mapping) -> str:
+    """Stem of the steady study's table and figure: steady_lift, or steady_lift_{study} for an
+    overlay that names its study (`steady_lift.study`), so studies do not overwrite each other."""
+    study = config["steady_lift"].get("study")
+    return f"steady_lift_{study}" if study else "steady_lift"
+
+
 def steady_case(config: Mapping, grid: str, label: str) -> dict:
     """The plate held at input `label` = steady_lift.inputs[label] on grid `grid` (check 6)."""
     st = config["steady_lift"]

@@ -121,9 +121,7 @@ rule grid_convergence:
         "../scripts/grid_convergence.py"
 
 
-# the table and figure of the steady study: steady_lift.csv, or steady_lift_{study}.csv for an
-# overlay that names its study
-STEADY_STUDY = "_".join(filter(None, ["steady_lift", config["steady_lift"]["study"]]))
+STEADY_STUDY = campaign.steady_study_name(config)  # stem of the steady table and figure
 
 
 rule steady_lift:
