@@ -17,6 +17,8 @@ from flexwing.steady import (
     inviscid_reference,
     steady_coefficients,
     steady_table,
+    thickness_trend,
+    thickness_trend_table,
     thin_airfoil_camber_lift,
 )
 
@@ -168,12 +170,58 @@ def test_steady_table_rows(pitched, tmp_path):
     assert row["mixed_extrapolated"] == pytest.approx(row["extrapolated"], rel=1e-9)
     assert row["mixed_sigma"] < 1e-12 and abs(row["mixed_holdout_error"]) < 1e-12
     assert abs(row["mixed_a"]) < 1e-9
+    assert row["thickness"] == up.attrs["thickness"]
     assert row["inviscid"] == pytest.approx(flat_plate_slope(0.2))
     fig = plots.steady_lift_figure(table, ["a", "b", "c", "d"])
     (ax,) = fig.axes
     assert len(ax.lines) == 5  # momentum balance, kernel, Richardson, the fit and its h = 0 end
     paths = plots.save_figure(fig, tmp_path / "s.png", tmp_path / "s.pdf")
     assert all(p.stat().st_size > 0 for p in paths)
+
+
+def test_thickness_trend_holdout_tells_the_laws_apart():
+    """Values on a law linear in the thickness: the linear law and those containing it give
+    the value at 0.9 % exactly with zero holdout; the square-root law misses both."""
+    t = [0.03, 0.042768, 0.06, 0.085536]
+    f = [2.2 - 6.0 * x for x in t]
+    laws = {r["law"]: r for r in thickness_trend(t, f, 0.009)}
+    assert set(laws) == {"t", "t+t^2", "sqrt(t)", "sqrt(t)+t"}
+    for name in ("t", "t+t^2", "sqrt(t)+t"):
+        assert laws[name]["prediction"] == pytest.approx(2.2 - 0.054, rel=1e-10)
+        assert abs(laws[name]["holdout_error"]) < 1e-10
+    assert abs(laws["sqrt(t)"]["holdout_error"]) > 1e-3
+    assert all(r["holdout_thickness"] == 0.03 for r in laws.values())
+    # two thicknesses: only the two-term laws, exactly determined
+    two = thickness_trend(t[:2], f[:2], 0.009)
+    assert [r["law"] for r in two] == ["t", "sqrt(t)"]
+    assert all(math.isnan(r["holdout_error"]) for r in two)
+
+
+def test_thickness_trend_table_gathers_one_study_per_thickness():
+    import pandas as pd
+
+    def study(t, m1, m2):
+        return pd.DataFrame.from_records(
+            [
+                {"input": "mode2", "thickness": t, "mixed_extrapolated": m2, "inviscid": -12.3},
+                {"input": "mode1", "thickness": t, "mixed_extrapolated": m1, "inviscid": 11.5},
+            ]
+        )
+
+    ts = (0.085536, 0.03, 0.06)
+    tables = [study(t, 2.0 - 5.0 * t, 2.1 + 0.5 * t) for t in ts]
+    table = thickness_trend_table(tables, 0.009)
+    assert list(table["input"].unique()) == ["mode1", "mode2"]
+    row = table[(table["input"] == "mode1") & (table["law"] == "t")].iloc[0]
+    assert row["prediction"] == pytest.approx(2.0 - 0.045, rel=1e-10)
+    assert row["f_0.03"] == pytest.approx(1.85) and row["inviscid"] == 11.5
+    assert len(table) == 2 * 4  # every law; on three thicknesses the three-term ones are exact
+    exact = table[table["law"].isin(["t+t^2", "sqrt(t)+t"])]
+    assert exact["holdout_error"].isna().all() and table["holdout_error"].notna().sum() == 4
+    with pytest.raises(ValueError, match="two tables at thickness 0.03"):
+        thickness_trend_table([*tables, study(0.03, 1.0, 1.0)], 0.009)
+    with pytest.raises(ValueError, match="differ in plate thickness"):
+        thickness_trend_table([study(math.nan, 1.0, 1.0)], 0.009)
 
 
 @pytest.mark.physics

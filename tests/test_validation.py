@@ -238,6 +238,45 @@ def test_mixed_order_extrapolation_reports_misfit_and_holdout():
     assert math.isnan(three["sigma"]) and math.isnan(three["holdout_error"])
 
 
+def test_least_squares_law_evaluates_a_fractional_power_law_at_a_target():
+    """f = 2 + 3 sqrt(t) - 5 t fitted on four thicknesses and taken to t = 0.009 (beyond the
+    points): exact prediction and coefficients, zero misfit and holdout; a law missing the
+    square root misfits the same points and fails its holdout."""
+    t = np.array([0.0855, 0.06, 0.0428, 0.03])
+    f = 2.0 + 3.0 * np.sqrt(t) - 5.0 * t
+    law = validation.least_squares_law(t, f, (0, 0.5, 1), 0.009)
+    assert law["prediction"] == pytest.approx(2.0 + 3.0 * math.sqrt(0.009) - 0.045, rel=1e-12)
+    assert law["coefficients"] == pytest.approx([2.0, 3.0, -5.0], rel=1e-8)
+    assert law["sigma"] < 1e-12 and abs(law["holdout_error"]) < 1e-12
+    assert law["prediction_stderr"] < 1e-12
+    linear = validation.least_squares_law(t, f, (0, 1), 0.009)
+    assert linear["sigma"] > 1e-3 and abs(linear["holdout_error"]) > 1e-3
+
+
+def test_least_squares_law_holdout_is_the_point_nearest_the_target_refitted():
+    rng = np.random.default_rng(3)
+    t = np.array([0.03, 0.0855, 0.0428, 0.06])  # any order
+    f = 1.9 - 2.0 * t + 1e-3 * rng.standard_normal(t.size)
+    law = validation.least_squares_law(t, f, (0, 1), 0.009)
+    rest = t != 0.03
+    c1, c0 = np.polyfit(t[rest], f[rest], 1)
+    assert law["holdout_error"] == pytest.approx(f[~rest][0] - (c0 + c1 * 0.03), rel=1e-9)
+    c1, c0 = np.polyfit(t, f, 1)
+    assert law["prediction"] == pytest.approx(c0 + 0.009 * c1, rel=1e-12)
+    resid = f - (c0 + c1 * t)
+    assert law["sigma"] == pytest.approx(math.sqrt(resid @ resid / 2), rel=1e-9)
+    # the stderr of a straight line's value at x0: sigma sqrt(1/n + (x0 - xm)^2 / Sxx)
+    sxx = ((t - t.mean()) ** 2).sum()
+    se = law["sigma"] * math.sqrt(1 / 4 + (0.009 - t.mean()) ** 2 / sxx)
+    assert law["prediction_stderr"] == pytest.approx(se, rel=1e-9)
+    exact = validation.least_squares_law(t[:2], f[:2], (0, 1), 0.009)
+    assert math.isnan(exact["sigma"]) and math.isnan(exact["holdout_error"])
+    with pytest.raises(ValueError, match="at least 2 points"):
+        validation.least_squares_law(t[:1], f[:1], (0, 1))
+    with pytest.raises(ValueError, match="fractional"):
+        validation.least_squares_law([-1.0, 1.0, 2.0], [1.0, 2.0, 3.0], (0, 0.5))
+
+
 def test_summary_table_has_every_error_and_pass_flags():
     model = fixture_model()
     omegas = [1.0, 2.0]

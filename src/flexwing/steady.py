@@ -13,7 +13,9 @@ The DNS side: `flexwing.dns.run_steady` holds the plate at constant inputs and c
 residual; it records the lift twice, from the body kernel (`cl`) and from the momentum balance on
 rectangles around the plate (`cl_cv`).  `steady_table` turns such runs on several grids into
 coefficients per unit input with the observed order, Richardson extrapolation and GCI of
-`flexwing.validation.grid_convergence`.
+`flexwing.validation.grid_convergence`, and the first- plus second-order fit.  On consistent
+grid families at several fixed thicknesses, `thickness_trend_table` fits laws of the converged
+lift against thickness and takes them to the plate's own 0.9 %, each with a holdout.
 """
 
 from __future__ import annotations
@@ -23,7 +25,7 @@ from collections.abc import Mapping, Sequence
 
 from scipy import integrate, special
 
-from .validation import grid_convergence, mixed_order_extrapolation
+from .validation import grid_convergence, least_squares_law, mixed_order_extrapolation
 
 
 def prandtl_glauert(mach: float) -> float:
@@ -92,6 +94,7 @@ def steady_coefficients(ds) -> dict:
         "cd": float(ds.attrs["cd_cv"]),
         "residual": float(ds.attrs["residual"]),
         "mach": float(ds.attrs["mach"]),
+        "thickness": float(ds.attrs.get("thickness", math.nan)),  # the body's, nominal
         "thickness_effective": float(ds.attrs["thickness_effective"]),
     }
 
@@ -100,7 +103,8 @@ def steady_table(runs: Mapping[str, Sequence]):
     """One row per held input: C_L per unit input on every grid (momentum balance and body
     kernel), observed order, Richardson extrapolation, GCI, the first- plus second-order fit
     (`mixed_*`, :func:`flexwing.validation.mixed_order_extrapolation`; its misfit and holdout
-    need four grids or more), and the inviscid reference.
+    need four grids or more), the plate's nominal thickness (NaN where the grids' runs differ in
+    it) and the inviscid reference.
 
     ``runs``: grid name -> iterable of `run_steady` datasets on that grid.
     """
@@ -111,7 +115,7 @@ def steady_table(runs: Mapping[str, Sequence]):
     rows = []
     for label in labels:
         row = {"input": label}
-        vals, h = [], []
+        vals, h, thick = [], [], set()
         for g, cs in per.items():
             (c,) = [c for c in cs if c["input"] == label] or [None]
             if c is None:
@@ -123,6 +127,7 @@ def steady_table(runs: Mapping[str, Sequence]):
             row[f"{g}_iterative_change"] = c["iterative_change"]
             vals.append(c["coefficient"])
             h.append(c["dx_min"])
+            thick.add(c["thickness"])
             row["value"] = c["value"]
             row["mach"] = c["mach"]
         if len(vals) >= 3:
@@ -142,8 +147,83 @@ def steady_table(runs: Mapping[str, Sequence]):
                 mixed_sigma=mixed["sigma"],
                 mixed_holdout_error=mixed["holdout_error"],
             )
+        row["thickness"] = thick.pop() if len(thick) == 1 else math.nan
         row["inviscid"] = inviscid_reference(label, row["mach"])
         rows.append(row)
+    return pd.DataFrame.from_records(rows)
+
+
+# Laws f(t) = sum_i c_i t^p_i of the grid-converged lift against the plate's thickness t, by
+# their powers: regular in t (first and second order), and a square root such as an edge
+# singularity could give, alone and with a linear term behind it.
+THICKNESS_LAWS = {
+    "t": (0.0, 1.0),
+    "t+t^2": (0.0, 1.0, 2.0),
+    "sqrt(t)": (0.0, 0.5),
+    "sqrt(t)+t": (0.0, 0.5, 1.0),
+}
+
+
+def thickness_trend(thickness, values, target: float, laws=None) -> list[dict]:
+    """Each law of ``laws`` (default `THICKNESS_LAWS`) fitted by least squares to grid-converged
+    values at several plate thicknesses and evaluated at ``target`` (the plate's own thickness).
+
+    Every law also reports its ``holdout_error``: the value at the thickness nearest the target
+    minus the one the law fitted to the other thicknesses predicts, the test of the step that
+    extrapolation takes (:func:`flexwing.validation.least_squares_law`). A law needs one point
+    more than it has terms for that test; laws with fewer points than terms are left out.
+    """
+    out = []
+    for name, powers in (THICKNESS_LAWS if laws is None else laws).items():
+        if len(thickness) < len(powers):
+            continue
+        fit = least_squares_law(thickness, values, powers, target)
+        near = min(thickness, key=lambda t: abs(t - target))
+        out.append(
+            {
+                "law": name,
+                "prediction": fit["prediction"],
+                "prediction_stderr": fit["prediction_stderr"],
+                "sigma": fit["sigma"],
+                "holdout_error": fit["holdout_error"],
+                "holdout_thickness": float(near),
+            }
+        )
+    return out
+
+
+def thickness_trend_table(tables, target: float, column: str = "mixed_extrapolated"):
+    """One row per input and law: `thickness_trend` over steady tables (`steady_table`, one per
+    thickness, e.g. the consistent families' studies) of their grid-converged ``column``.
+
+    Columns: input, law, prediction at ``target``, its stderr, the misfit, the holdout and the
+    thickness it was held out at, the values ``f_<t>`` it was fitted to and the inviscid
+    reference.
+    """
+    import pandas as pd
+
+    points: dict[str, dict[float, float]] = {}
+    inviscid = {}
+    for table in tables:
+        for _, r in table.iterrows():
+            t = float(r["thickness"])
+            if not math.isfinite(t):
+                raise ValueError(f"input {r['input']}: its grids differ in plate thickness")
+            if not math.isfinite(float(r.get(column, math.nan))):
+                continue
+            if t in points.setdefault(r["input"], {}):
+                raise ValueError(f"input {r['input']}: two tables at thickness {t}")
+            points[r["input"]][t] = float(r[column])
+            inviscid[r["input"]] = float(r["inviscid"])
+    rows = []
+    for label in sorted(points, key=_label_order):
+        ts = sorted(points[label])
+        vs = [points[label][t] for t in ts]
+        for law in thickness_trend(ts, vs, target):
+            row = {"input": label, **law, "target": target}
+            row.update({f"f_{t:g}": points[label][t] for t in ts})
+            row["inviscid"] = inviscid[label]
+            rows.append(row)
     return pd.DataFrame.from_records(rows)
 
 
@@ -154,11 +234,14 @@ def _label_order(label: str):
 
 
 __all__ = [
+    "THICKNESS_LAWS",
     "flat_plate_slope",
     "glauert_lift",
     "inviscid_reference",
     "prandtl_glauert",
     "steady_coefficients",
     "steady_table",
+    "thickness_trend",
+    "thickness_trend_table",
     "thin_airfoil_camber_lift",
 ]

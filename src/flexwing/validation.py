@@ -39,6 +39,7 @@ __all__ = [
     "summary_table",
     "grid_convergence",
     "grid_convergence_table",
+    "least_squares_law",
     "mixed_order_extrapolation",
 ]
 
@@ -408,6 +409,59 @@ def grid_convergence(values: Sequence[float], h: Sequence[float], safety: float 
     return out
 
 
+def least_squares_law(
+    x: Sequence[float],
+    values: Sequence[float],
+    powers: Sequence[float],
+    x_target: float = 0.0,
+) -> dict:
+    """Least-squares fit f(x) = sum_i c_i x^p_i over every point, evaluated at ``x_target``.
+
+    The common core of :func:`mixed_order_extrapolation` (x = h, powers 0, 1, 2, target 0) and
+    of the thickness laws of check 6 (:func:`flexwing.steady.thickness_trend`). Returns
+    ``prediction`` (the law at ``x_target``), ``prediction_stderr`` (from the fit's covariance),
+    ``coefficients`` (c_i, in units of x), ``sigma`` (rms misfit over n - len(powers) degrees of
+    freedom) and ``holdout_error``: the value at the point nearest ``x_target`` minus the one the
+    law fitted to the other points predicts for it, a check that point can fail. With as many
+    points as powers the fit is exact and sigma, the stderr and the holdout are NaN.
+    """
+    x = np.asarray(x, float)
+    v = np.asarray(values, float)
+    p = np.asarray(powers, float)
+    if x.size < p.size or x.size != v.size:
+        raise ValueError(f"need at least {p.size} points, one value per point")
+    if np.any(p < 0) or (np.any(p != np.round(p)) and np.any(np.append(x, x_target) < 0)):
+        raise ValueError("powers must be >= 0, and x >= 0 where a power is fractional")
+    scale = np.abs(x).max()  # fit in x / x_max: the normal matrix stays well conditioned
+
+    def basis(xx):
+        return np.power.outer(np.atleast_1d(xx) / scale, p)
+
+    def fit(xx, vv):
+        m = basis(xx)
+        return m, np.linalg.lstsq(m, vv, rcond=None)[0]
+
+    m, coef = fit(x, v)
+    g = basis(x_target)[0]
+    resid = v - m @ coef
+    dof = x.size - p.size
+    sigma = stderr = holdout = math.nan
+    if dof > 0:
+        sigma = float(np.sqrt(resid @ resid / dof))
+        stderr = float(sigma * np.sqrt(g @ np.linalg.inv(m.T @ m) @ g))
+        near = int(np.argmin(np.abs(x - x_target)))
+        rest = np.arange(x.size) != near
+        _, cr = fit(x[rest], v[rest])
+        holdout = float(v[near] - basis(x[near])[0] @ cr)
+    return {
+        "prediction": float(g @ coef),
+        "prediction_stderr": stderr,
+        "coefficients": (coef / scale**p).tolist(),
+        "sigma": sigma,
+        "holdout_error": holdout,
+    }
+
+
 def mixed_order_extrapolation(
     values: Sequence[float], h: Sequence[float], safety: float = 1.25
 ) -> dict:
@@ -429,36 +483,19 @@ def mixed_order_extrapolation(
     v = np.asarray(values, float)
     if h.size < 3 or h.size != v.size:
         raise ValueError("need at least three grids, one value per grid")
-    scale = h.max()  # fit in h / h_max: the normal matrix stays well conditioned
-
-    def fit(hh, vv):
-        m = np.stack([np.ones_like(hh), hh / scale, (hh / scale) ** 2], axis=1)
-        coef = np.linalg.lstsq(m, vv, rcond=None)[0]
-        return m, coef
-
-    m, coef = fit(h, v)
-    f0, a, b = coef[0], coef[1] / scale, coef[2] / scale**2
-    resid = v - m @ coef
-    dof = h.size - 3
-    fine = int(np.argmin(h))
-    sigma = stderr = holdout = math.nan
-    if dof > 0:
-        sigma = float(np.sqrt(resid @ resid / dof))
-        stderr = float(sigma * np.sqrt(np.linalg.inv(m.T @ m)[0, 0]))
-        rest = np.arange(h.size) != fine
-        _, cr = fit(h[rest], v[rest])
-        x = h[fine] / scale
-        holdout = float(v[fine] - (cr[0] + cr[1] * x + cr[2] * x**2))
-    f_fine = v[fine]
+    law = least_squares_law(h, v, (0, 1, 2), 0.0)
+    f0 = law["prediction"]
+    _, a, b = law["coefficients"]
+    f_fine = v[int(np.argmin(h))]
     return {
         "h": h.tolist(),
         "values": v.tolist(),
-        "extrapolated": float(f0),
-        "extrapolated_stderr": stderr,
+        "extrapolated": f0,
+        "extrapolated_stderr": law["prediction_stderr"],
         "a": float(a),
         "b": float(b),
-        "sigma": sigma,
-        "holdout_error": holdout,
+        "sigma": law["sigma"],
+        "holdout_error": law["holdout_error"],
         "gci_fine": float(safety * abs(f_fine - f0) / abs(f_fine)) if f_fine != 0 else math.nan,
         "rel_error": [float((x - f0) / f0) if f0 != 0 else math.nan for x in v],
     }
