@@ -89,3 +89,12 @@ steady_lift:
   mach: 0.2
   inputs: {pitch: 0.0174533, mode1: 0.0017453, mode2: 0.0017453, mode3: 0.0017453}
   grids: null
+
+# `snakemake thickness_trend` (check 6 at the plate's own thickness): the grid-converged camber
+# lift of the consistent studies at four fixed thicknesses (run first: `snakemake steady_lift
+# --configfile config/steady_consistent_t3.yaml`, likewise steady_consistent.yaml, _t6, _t8),
+# fitted by laws in t and sqrt(t) and taken to the 0.9 % plate, each with a holdout. The target
+# is written out so that the overlays, which change body.thickness, do not move it.
+thickness_trend:
+  studies: [consistent_t3, consistent, consistent_t6, consistent_t8]
+  target: 0.009

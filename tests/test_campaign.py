@@ -176,6 +176,9 @@ def test_wildcard_lookup_refuses_unknown_tags(default):
         ({"steady_lift": {"grids": {"a": {}, "b": {}}}}, "grids"),
         ({"steady_lift": {"study": "../tables/x"}}, "../tables/x"),  # names an output file
         ({"body": {"bdim_order": 2}}, "bdim_order"),
+        ({"thickness_trend": {"target": -0.009}}, "target"),
+        ({"thickness_trend": {"studies": ["consistent", "a/b"]}}, "a/b"),
+        ({"thickness_trend": {"studies": ["consistent"]}}, "studies"),
     ],
 )
 def test_schema_rejects_bad_edits(override, key):
@@ -284,3 +287,13 @@ def test_local_time_step_reaches_base_flow_and_steady_cases_only_when_set(defaul
         assert validate_case(case)["baseflow"]["local_time_step"] is True
     with pytest.raises((ConfigError, WorkflowError), match="local_time_step"):
         load(overrides={"baseflow": {"local_time_step": "often"}})
+
+
+def test_thickness_trend_reads_the_named_studies_tables_and_defaults_to_the_body(default):
+    assert campaign.thickness_trend_tables(default) == [
+        f"results/tables/steady_lift_{s}.csv"
+        for s in ("consistent_t3", "consistent", "consistent_t6", "consistent_t8")
+    ]
+    assert campaign.thickness_trend_target(default) == default["body"]["thickness"] == 0.009
+    edited = load(overrides={"thickness_trend": {"target": 0.02}})
+    assert campaign.thickness_trend_target(edited) == 0.02

@@ -218,6 +218,12 @@ def test_thickness_trend_table_gathers_one_study_per_thickness():
     assert len(table) == 2 * 4  # every law; on three thicknesses the three-term ones are exact
     exact = table[table["law"].isin(["t+t^2", "sqrt(t)+t"])]
     assert exact["holdout_error"].isna().all() and table["holdout_error"].notna().sum() == 4
+    fig = plots.thickness_trend_figure(table)
+    panels = [ax for ax in fig.axes if ax.get_visible()]
+    assert len(panels) == 2  # one per input: 4 laws and their target values, the DNS points
+    assert len(panels[0].lines) == 2 * 4 + 2
+    law = panels[0].lines[0]  # the t law, drawn from t = 0
+    assert law.get_xdata()[0] == 0.0 and law.get_ydata()[0] == pytest.approx(2.0)
     with pytest.raises(ValueError, match="two tables at thickness 0.03"):
         thickness_trend_table([*tables, study(0.03, 1.0, 1.0)], 0.009)
     with pytest.raises(ValueError, match="differ in plate thickness"):

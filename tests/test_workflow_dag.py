@@ -104,6 +104,18 @@ def test_an_overlay_that_names_its_study_gets_its_own_table():
     assert proc.returncode != 0 and "steady_lift.csv" in proc.stdout + proc.stderr
 
 
+def test_thickness_trend_asks_for_the_studies_tables():
+    """Target thickness_trend reads the tables the consistent overlays' steady_lift writes; run
+    without them it stops before any compute, naming the first it lacks."""
+    proc = dry_run("thickness_trend")
+    text = proc.stdout + proc.stderr
+    assert proc.returncode != 0 and "steady_lift_consistent_t3.csv" in text
+    args = ("--configfile", "config/steady_consistent_t3.yaml")
+    proc = dry_run("thickness_trend", *args)  # that overlay's steady_lift writes its table
+    text = proc.stdout + proc.stderr
+    assert "steady_lift_consistent.csv" in text and "steady_lift_consistent_t3.csv" not in text
+
+
 @pytest.mark.parametrize(
     "arg, key",
     [("mach=[0.9]", "mach"), ("typo_key=1", "typo_key"), ("modes=[0]", "modes")],

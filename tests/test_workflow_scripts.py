@@ -11,6 +11,7 @@ from types import SimpleNamespace
 
 import numpy as np
 import pandas as pd
+import pytest
 import yaml
 from test_validation import fixture_model, fixture_run
 
@@ -127,3 +128,23 @@ def test_dns_steady_script_starts_from_its_initial_input(tmp_path):
         assert a.attrs["initial_state"] == "impulsive start"
         assert b.attrs["initial_state"] == "a.nc"
         assert b.attrs["steps"] < a.attrs["steps"]
+
+
+def test_thickness_trend_script_fits_the_studies_tables(tmp_path):
+    """Rule thickness_trend: steady tables (one per thickness) in, the laws' table and figure
+    out; the linear law recovers a linear trend at the target."""
+    paths = []
+    for t in (0.03, 0.042768, 0.06):
+        path = tmp_path / f"steady_lift_{t}.csv"
+        row = {"input": "mode1", "thickness": t, "mixed_extrapolated": 2.2 - 6 * t}
+        pd.DataFrame.from_records([{**row, "inviscid": 11.5}]).to_csv(path, index=False)
+        paths.append(str(path))
+    out = Files(
+        table=str(tmp_path / "trend.csv"), png=str(tmp_path / "t.png"), pdf=str(tmp_path / "t.pdf")
+    )
+    mod = script("thickness_trend")
+    mod.main(mock(tmp_path, output=out, params={"target": 0.009, "dpi": 50}, tables=paths))
+    table = pd.read_csv(out.table)
+    linear = table[table["law"] == "t"].iloc[0]
+    assert linear["prediction"] == pytest.approx(2.2 - 0.054, rel=1e-10)
+    assert (tmp_path / "t.png").stat().st_size > 0 and (tmp_path / "t.pdf").stat().st_size > 0

@@ -476,6 +476,17 @@ def steady_study_name(config: Mapping) -> str:
     return f"steady_lift_{study}" if study else "steady_lift"
 
 
+def thickness_trend_tables(config: Mapping) -> list[str]:
+    """The steady tables of the studies the thickness trend is fitted to (`thickness_trend`)."""
+    return [f"results/tables/steady_lift_{s}.csv" for s in config["thickness_trend"]["studies"]]
+
+
+def thickness_trend_target(config: Mapping) -> float:
+    """The thickness the trend's laws are taken to: thickness_trend.target or body.thickness."""
+    target = config["thickness_trend"].get("target")
+    return float(config["body"]["thickness"] if target is None else target)
+
+
 def steady_case(config: Mapping, grid: str, label: str) -> dict:
     """The plate held at input `label` = steady_lift.inputs[label] on grid `grid` (check 6)."""
     st = config["steady_lift"]

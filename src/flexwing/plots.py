@@ -35,6 +35,8 @@ __all__ = [
     "pulse_vs_mode",
     "pulse_vs_mach",
     "grid_convergence_figure",
+    "steady_lift_figure",
+    "thickness_trend_figure",
 ]
 
 #: full text width of a two-column paper, inches
@@ -457,6 +459,45 @@ def steady_lift_figure(table, grids: Sequence[str]):
             ax.set_xlabel(r"$\Delta x_{\min}$")
             ax.set_ylabel(f"$C_L$ {unit}")
         for ax in list(axes.flat)[len(rows) :]:
+            ax.set_visible(False)
+        axes.flat[0].legend(loc="best", fontsize=6)
+    return fig
+
+
+def thickness_trend_figure(table):
+    """Grid-converged C_L per unit W against the plate's thickness (points), one panel per
+    input, with each law of the thickness trend drawn from t = 0 and its value at the target
+    (`flexwing.steady.thickness_trend_table`)."""
+    inputs = list(dict.fromkeys(table["input"]))
+    ncol = min(len(inputs), 3)
+    nrow = math.ceil(len(inputs) / ncol)
+    with paper_style():
+        fig, axes = plt.subplots(
+            nrow, ncol, figsize=(WIDTH, 2.3 * nrow), squeeze=False,
+            gridspec_kw={"wspace": 0.4, "hspace": 0.6},
+        )  # fmt: skip
+        for ax, label in zip(axes.flat, inputs, strict=False):
+            rows = table[table["input"] == label]
+            first = rows.iloc[0]
+            points = sorted((float(k[2:]), first[k]) for k in rows.columns if k.startswith("f_"))
+            points = [(t, f) for t, f in points if np.isfinite(f)]
+            t_max = max(t for t, _ in points)
+            tt = np.linspace(0.0, 1.05 * t_max, 200)
+            for i, (_, row) in enumerate(rows.iterrows()):
+                terms = [(float(k[2:]), row[k]) for k in rows.columns if k.startswith("c_")]
+                law = sum(c * tt**p for p, c in terms if np.isfinite(c))
+                ax.plot(100 * tt, law, color=f"C{i}", lw=0.8, label=row["law"])
+                ax.plot([100 * row["target"]], [row["prediction"]], "D", color=f"C{i}", ms=3)
+            ax.plot(
+                [100 * t for t, _ in points], [f for _, f in points], "ko", mfc="none",
+                label="grid-converged DNS",
+            )  # fmt: skip
+            ax.axvline(100 * first["target"], color="0.5", lw=0.6, ls=":")
+            ax.set_title(f"{_label(label)} (thin airfoil {first['inviscid']:+.2f})")
+            ax.set_xlim(left=0.0)
+            ax.set_xlabel("thickness $t/c$ (%)")
+            ax.set_ylabel("$C_L$ per unit $W$")
+        for ax in list(axes.flat)[len(inputs) :]:
             ax.set_visible(False)
         axes.flat[0].legend(loc="best", fontsize=6)
     return fig

@@ -187,6 +187,8 @@ def thickness_trend(thickness, values, target: float, laws=None) -> list[dict]:
                 "sigma": fit["sigma"],
                 "holdout_error": fit["holdout_error"],
                 "holdout_thickness": float(near),
+                # the law itself, f(t) = sum of c_p t^p, one column per power (NaN: no term)
+                **{f"c_{p:g}": c for p, c in zip(powers, fit["coefficients"], strict=True)},
             }
         )
     return out
@@ -197,8 +199,8 @@ def thickness_trend_table(tables, target: float, column: str = "mixed_extrapolat
     thickness, e.g. the consistent families' studies) of their grid-converged ``column``.
 
     Columns: input, law, prediction at ``target``, its stderr, the misfit, the holdout and the
-    thickness it was held out at, the values ``f_<t>`` it was fitted to and the inviscid
-    reference.
+    thickness it was held out at, the law's coefficients ``c_<p>`` of t^p, the values ``f_<t>``
+    it was fitted to and the inviscid reference.
     """
     import pandas as pd
 

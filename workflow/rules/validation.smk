@@ -152,3 +152,29 @@ rule steady_lift:
         dpi=config["figures"]["dpi"],
     script:
         "../scripts/steady_lift.py"
+
+
+rule thickness_trend:
+    input:
+        tables=campaign.thickness_trend_tables(config),
+    output:
+        table=report(
+            f"{TAB}/thickness_trend.csv",
+            caption=f"{CAPTION}/thickness_trend.rst",
+            category="Grid convergence",
+        ),
+        png=report(
+            f"{FIG}/thickness_trend.png",
+            caption=f"{CAPTION}/thickness_trend.rst",
+            category="Grid convergence",
+        ),
+        pdf=f"{FIG}/thickness_trend.pdf",
+    log:
+        f"{LOGS}/tables/thickness_trend.log",
+    conda:
+        "../../envs/flexwing.yaml"
+    params:
+        target=campaign.thickness_trend_target(config),
+        dpi=config["figures"]["dpi"],
+    script:
+        "../scripts/thickness_trend.py"

@@ -388,3 +388,27 @@ properties:
             propertyNames: {$ref: "#/$defs/name"}
             additionalProperties: {$ref: "#/$defs/grid"}
         default: null
+  thickness_trend:
+    description: >
+      Target `thickness_trend` (not part of `all`; validation check 6 for the plate's own
+      thickness): the grid-converged camber lift (column mixed_extrapolated) of steady studies at
+      several fixed plate thicknesses, fitted by laws in t, t + t^2, sqrt(t) and sqrt(t) + t and
+      taken to `target`, each with the holdout of the thinnest study. The studies' tables
+      (results/tables/steady_lift_{study}.csv) come from `snakemake steady_lift` with their
+      overlays (config/steady_consistent*.yaml).
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      studies:
+        type: array
+        minItems: 2
+        uniqueItems: true
+        items: {$ref: "#/$defs/name"}
+        default: [consistent_t3, consistent, consistent_t6, consistent_t8]
+      target:
+        description: "thickness the laws are taken to, in chords (null: body.thickness)"
+        oneOf:
+          - {type: number, exclusiveMinimum: 0, maximum: 0.2}
+          - {type: "null"}
+        default: null

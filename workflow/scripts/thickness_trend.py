@@ -1,0 +1,22 @@
+"""Rule `thickness_trend`: grid-converged camber lift against plate thickness, taken to the
+plate's own thickness by several laws, each with a holdout (check 6)."""
+
+import pandas as pd
+
+from flexwing.campaign import logged
+
+
+def main(snakemake):
+    from flexwing import plots, steady
+
+    with logged(snakemake.log[0]):
+        tables = [pd.read_csv(path) for path in snakemake.input.tables]
+        table = steady.thickness_trend_table(tables, snakemake.params.target)
+        table.to_csv(snakemake.output.table, index=False)
+        print(table.to_string())
+        fig = plots.thickness_trend_figure(table)
+        plots.save_figure(fig, snakemake.output.png, snakemake.output.pdf, dpi=snakemake.params.dpi)
+
+
+if __name__ == "__main__":
+    main(snakemake)  # noqa: F821
