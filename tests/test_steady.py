@@ -215,6 +215,11 @@ def test_thickness_trend_table_gathers_one_study_per_thickness():
     row = table[(table["input"] == "mode1") & (table["law"] == "t")].iloc[0]
     assert row["prediction"] == pytest.approx(2.0 - 0.045, rel=1e-10)
     assert row["f_0.03"] == pytest.approx(1.85) and row["inviscid"] == 11.5
+    assert list(table.columns[-8:]) == [
+        *("c_0", "c_0.5", "c_1", "c_2"),
+        *("f_0.03", "f_0.06", "f_0.085536"),
+        "inviscid",
+    ]
     assert len(table) == 2 * 4  # every law; on three thicknesses the three-term ones are exact
     exact = table[table["law"].isin(["t+t^2", "sqrt(t)+t"])]
     assert exact["holdout_error"].isna().all() and table["holdout_error"].notna().sum() == 4

@@ -226,7 +226,12 @@ def thickness_trend_table(tables, target: float, column: str = "mixed_extrapolat
             row.update({f"f_{t:g}": points[label][t] for t in ts})
             row["inviscid"] = inviscid[label]
             rows.append(row)
-    return pd.DataFrame.from_records(rows)
+    table = pd.DataFrame.from_records(rows)
+    # the laws' coefficients by power, then the points, whichever law brought a column first
+    coef = sorted((c for c in table.columns if c.startswith("c_")), key=lambda c: float(c[2:]))
+    pts = sorted((c for c in table.columns if c.startswith("f_")), key=lambda c: float(c[2:]))
+    head = [c for c in table.columns if c not in {*coef, *pts, "inviscid"}]
+    return table[[*head, *coef, *pts, "inviscid"]]
 
 
 def _label_order(label: str):
