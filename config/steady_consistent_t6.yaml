@@ -5,9 +5,11 @@
 # steady_consistent_t8.yaml at 8.55 %). As there, every grid has a node on each edge
 # (grid.align_edges) and dx_min solved (grid.dx_min_placing_surface) so that the surfaces lie
 # exactly 2, 3, 4 and 5 cells from the centre line; nx dx_min = 2.91 and ny = 0.8 nx.
-# Refinement ratios 1.50, 1.33 and 1.25. Local time steps and grid sequencing, residual 3e-6.
+# Refinement ratios 1.50, 1.33 and 1.25. Local time steps and grid sequencing, residual 1e-6:
+# at 3e-6 the short sequenced marches on s3 leave the lift up to 6e-4 from its converged value,
+# which moves f0 by up to 2e-3. About 10 min per input on 2 cores.
 body: {thickness: 0.06, kernel_width: 2.0, pitch_axis: 0.25, bdim_order: 1}
-baseflow: {local_time_step: true, residual_tol: 3.0e-6}
+baseflow: {local_time_step: true, residual_tol: 1.0e-6}
 steady_lift:
   study: consistent_t6  # table results/tables/steady_lift_consistent_t6.csv, figure likewise
   mach: 0.2

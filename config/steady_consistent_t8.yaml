@@ -6,9 +6,10 @@
 # each edge (grid.align_edges) and dx_min solved (grid.dx_min_placing_surface) so that the
 # surfaces lie exactly 2, 3, 4, 5 and 6 cells from the centre line; nx dx_min = 2.91 and
 # ny = 0.8 nx. Refinement ratios 1.50, 1.33, 1.25 and 1.20. Local time steps and grid
-# sequencing, residual 3e-6.
+# sequencing, residual 1e-6 (at 3e-6 the short marches on s2 and s3 leave the lift up to 2e-4
+# from its converged value). About 5 min per input on 2 cores.
 body: {thickness: 0.085536, kernel_width: 2.0, pitch_axis: 0.25, bdim_order: 1}
-baseflow: {local_time_step: true, residual_tol: 3.0e-6}
+baseflow: {local_time_step: true, residual_tol: 1.0e-6}
 steady_lift:
   study: consistent_t8  # table results/tables/steady_lift_consistent_t8.csv, figure likewise
   mach: 0.2

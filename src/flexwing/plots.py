@@ -492,7 +492,10 @@ def thickness_trend_figure(table):
                 [100 * t for t, _ in points], [f for _, f in points], "ko", mfc="none",
                 label="grid-converged DNS",
             )  # fmt: skip
-            ax.axvline(100 * first["target"], color="0.5", lw=0.6, ls=":")
+            ax.axvline(
+                100 * first["target"], color="0.5", lw=0.6, ls=":",
+                label=f"target {100 * first['target']:g} %",
+            )  # fmt: skip
             ax.set_title(f"{_label(label)} (thin airfoil {first['inviscid']:+.2f})")
             ax.set_xlim(left=0.0)
             ax.set_xlabel("thickness $t/c$ (%)")
