@@ -178,7 +178,6 @@ def thickness_trend(thickness, values, target: float, laws=None) -> list[dict]:
         if len(thickness) < len(powers):
             continue
         fit = least_squares_law(thickness, values, powers, target)
-        near = min(thickness, key=lambda t: abs(t - target))
         out.append(
             {
                 "law": name,
@@ -186,7 +185,7 @@ def thickness_trend(thickness, values, target: float, laws=None) -> list[dict]:
                 "prediction_stderr": fit["prediction_stderr"],
                 "sigma": fit["sigma"],
                 "holdout_error": fit["holdout_error"],
-                "holdout_thickness": float(near),
+                "holdout_thickness": fit["holdout_x"],
                 # the law itself, f(t) = sum of c_p t^p, one column per power (NaN: no term)
                 **{f"c_{p:g}": c for p, c in zip(powers, fit["coefficients"], strict=True)},
             }

@@ -421,9 +421,9 @@ def least_squares_law(
     of the thickness laws of check 6 (:func:`flexwing.steady.thickness_trend`). Returns
     ``prediction`` (the law at ``x_target``), ``prediction_stderr`` (from the fit's covariance),
     ``coefficients`` (c_i, in units of x), ``sigma`` (rms misfit over n - len(powers) degrees of
-    freedom) and ``holdout_error``: the value at the point nearest ``x_target`` minus the one the
-    law fitted to the other points predicts for it, a check that point can fail. With as many
-    points as powers the fit is exact and sigma, the stderr and the holdout are NaN.
+    freedom), ``holdout_error``: the value at the point nearest ``x_target`` (``holdout_x``) minus
+    the one the law fitted to the other points predicts for it, a check that point can fail.
+    With as many points as powers the fit is exact and sigma, the stderr and the holdout are NaN.
     """
     x = np.asarray(x, float)
     v = np.asarray(values, float)
@@ -446,10 +446,10 @@ def least_squares_law(
     resid = v - m @ coef
     dof = x.size - p.size
     sigma = stderr = holdout = math.nan
+    near = int(np.argmin(np.abs(x - x_target)))
     if dof > 0:
         sigma = float(np.sqrt(resid @ resid / dof))
         stderr = float(sigma * np.sqrt(g @ np.linalg.inv(m.T @ m) @ g))
-        near = int(np.argmin(np.abs(x - x_target)))
         rest = np.arange(x.size) != near
         _, cr = fit(x[rest], v[rest])
         holdout = float(v[near] - basis(x[near])[0] @ cr)
@@ -459,6 +459,7 @@ def least_squares_law(
         "coefficients": (coef / scale**p).tolist(),
         "sigma": sigma,
         "holdout_error": holdout,
+        "holdout_x": float(x[near]),
     }
 
 
