@@ -7,7 +7,7 @@
 # surfaces lie exactly 2, 3, 4, 5 and 6 cells from the centre line; nx dx_min = 2.91 and
 # ny = 0.8 nx. Refinement ratios 1.50, 1.33, 1.25 and 1.20. Local time steps and grid
 # sequencing, residual 1e-6 (at 3e-6 the short marches on s2 and s3 leave the lift up to 2e-4
-# from its converged value). About 5 min per input on 2 cores.
+# from its converged value). About 10 min per input on one thread at 3e-6.
 body: {thickness: 0.085536, kernel_width: 2.0, pitch_axis: 0.25, bdim_order: 1}
 baseflow: {local_time_step: true, residual_tol: 1.0e-6}
 steady_lift:
