@@ -423,19 +423,29 @@ def grid_convergence_figure(runs: Mapping[str, xr.Dataset], table):
     return fig
 
 
+def _panels(n: int, max_cols: int, panel_height: float, wspace: float, hspace: float):
+    """A figure of n panels, up to max_cols per row (inside `paper_style`): the figure and its
+    first n axes; the grid's spare axes are hidden."""
+    ncol = min(n, max_cols)
+    nrow = math.ceil(n / ncol)
+    fig, grid = plt.subplots(
+        nrow, ncol, figsize=(WIDTH, panel_height * nrow), squeeze=False,
+        gridspec_kw={"wspace": wspace, "hspace": hspace},
+    )  # fmt: skip
+    axes = list(grid.flat)
+    for ax in axes[n:]:
+        ax.set_visible(False)
+    return fig, axes[:n]
+
+
 def steady_lift_figure(table, grids: Sequence[str]):
     """Steady C_L per unit input against dx_min (momentum balance and body kernel), per input;
     the Richardson value is drawn where the GCI of the finest grid is below 50 %, and on four
     grids or more the first- plus second-order fit down to h = 0."""
     rows = list(table.to_dict("records"))
-    ncol = min(len(rows), 2)
-    nrow = math.ceil(len(rows) / ncol)
     with paper_style():
-        fig, axes = plt.subplots(
-            nrow, ncol, figsize=(WIDTH, 2.1 * nrow), squeeze=False,
-            gridspec_kw={"wspace": 0.35, "hspace": 0.65},
-        )  # fmt: skip
-        for ax, row in zip(axes.flat, rows, strict=False):
+        fig, axes = _panels(len(rows), 2, 2.1, wspace=0.35, hspace=0.65)
+        for ax, row in zip(axes, rows, strict=True):
             h = np.array([row[f"{g}_dx_min"] for g in grids])
             ax.plot(h, [row[g] for g in grids], "o-", mfc="none", label="momentum balance")
             ax.plot(h, [row[f"{g}_kernel"] for g in grids], "s--", mfc="none", label="body kernel")
@@ -458,9 +468,7 @@ def steady_lift_figure(table, grids: Sequence[str]):
                 ax.set_xticks(h, [f"{v:.4f}" for v in h])
             ax.set_xlabel(r"$\Delta x_{\min}$")
             ax.set_ylabel(f"$C_L$ {unit}")
-        for ax in list(axes.flat)[len(rows) :]:
-            ax.set_visible(False)
-        axes.flat[0].legend(loc="best", fontsize=6)
+        axes[0].legend(loc="best", fontsize=6)
     return fig
 
 
@@ -469,14 +477,9 @@ def thickness_trend_figure(table):
     input, with each law of the thickness trend drawn from t = 0 and its value at the target
     (`flexwing.steady.thickness_trend_table`)."""
     inputs = list(dict.fromkeys(table["input"]))
-    ncol = min(len(inputs), 3)
-    nrow = math.ceil(len(inputs) / ncol)
     with paper_style():
-        fig, axes = plt.subplots(
-            nrow, ncol, figsize=(WIDTH, 2.3 * nrow), squeeze=False,
-            gridspec_kw={"wspace": 0.4, "hspace": 0.6},
-        )  # fmt: skip
-        for ax, label in zip(axes.flat, inputs, strict=False):
+        fig, axes = _panels(len(inputs), 3, 2.3, wspace=0.4, hspace=0.6)
+        for ax, label in zip(axes, inputs, strict=True):
             rows = table[table["input"] == label]
             first = rows.iloc[0]
             points = sorted((float(k[2:]), first[k]) for k in rows.columns if k.startswith("f_"))
@@ -500,7 +503,5 @@ def thickness_trend_figure(table):
             ax.set_xlim(left=0.0)
             ax.set_xlabel("thickness $t/c$ (%)")
             ax.set_ylabel("$C_L$ per unit $W$")
-        for ax in list(axes.flat)[len(inputs) :]:
-            ax.set_visible(False)
-        axes.flat[0].legend(loc="best", fontsize=6)
+        axes[0].legend(loc="best", fontsize=6)
     return fig
