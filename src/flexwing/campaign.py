@@ -472,13 +472,17 @@ def steady_initial(config: Mapping, grid: str, label: str) -> str | None:
 def steady_study_name(config: Mapping) -> str:
     """Stem of the steady study's table and figure: steady_lift, or steady_lift_{study} for an
     overlay that names its study (`steady_lift.study`), so studies do not overwrite each other."""
-    study = config["steady_lift"].get("study")
+    return steady_stem(config["steady_lift"].get("study"))
+
+
+def steady_stem(study) -> str:
+    """steady_lift for the unnamed study (null), steady_lift_{study} for a named one."""
     return f"steady_lift_{study}" if study else "steady_lift"
 
 
 def thickness_trend_tables(config: Mapping) -> list[str]:
     """The steady tables of the studies the thickness trend is fitted to (`thickness_trend`)."""
-    return [f"results/tables/steady_lift_{s}.csv" for s in config["thickness_trend"]["studies"]]
+    return [f"results/tables/{steady_stem(s)}.csv" for s in config["thickness_trend"]["studies"]]
 
 
 def thickness_trend_target(config: Mapping) -> float:
