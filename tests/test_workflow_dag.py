@@ -106,14 +106,18 @@ def test_an_overlay_that_names_its_study_gets_its_own_table():
 
 def test_thickness_trend_asks_for_the_studies_tables():
     """Target thickness_trend reads the tables the consistent overlays' steady_lift writes; run
-    without them it stops before any compute, naming the first it lacks."""
-    proc = dry_run("thickness_trend")
+    without them it stops before any compute, naming the first it lacks. (Study names no run
+    writes, so the test does not depend on what results/ holds.)"""
+    studies = "thickness_trend={studies: [consistent_t3, never_run_a, never_run_b]}"
+    proc = dry_run(
+        "thickness_trend", "--config", "thickness_trend={studies: [never_run_a, never_run_b]}"
+    )
     text = proc.stdout + proc.stderr
-    assert proc.returncode != 0 and "steady_lift_consistent_t3.csv" in text
-    args = ("--configfile", "config/steady_consistent_t3.yaml")
+    assert proc.returncode != 0 and "steady_lift_never_run_a.csv" in text
+    args = ("--configfile", "config/steady_consistent_t3.yaml", "--config", studies)
     proc = dry_run("thickness_trend", *args)  # that overlay's steady_lift writes its table
     text = proc.stdout + proc.stderr
-    assert "steady_lift_consistent.csv" in text and "steady_lift_consistent_t3.csv" not in text
+    assert "steady_lift_never_run_a.csv" in text and "steady_lift_consistent_t3.csv" not in text
 
 
 @pytest.mark.parametrize(
