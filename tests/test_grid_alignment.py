@@ -99,15 +99,16 @@ def test_aligned_grid_refused_when_nodes_cannot_reach_the_edges():
     "overlay",
     [
         "steady_consistent.yaml",
+        "steady_consistent_t2.yaml",
         "steady_consistent_t3.yaml",
         "steady_consistent_t6.yaml",
         "steady_consistent_t8.yaml",
     ],
 )
 def test_consistent_overlay_puts_edges_on_nodes_and_surfaces_at_whole_cells(overlay):
-    """The consistent overlays (3.0, 4.28, 6.0 and 8.55 % plates) say their grids have nodes on both
-    edges and the plate's surfaces 2, 3, 4, ... cells from the plane; check it against the grids
-    they build."""
+    """The consistent overlays (2.0, 3.0, 4.28, 6.0 and 8.55 % plates) say their grids have nodes
+    on both edges and the plate's surfaces 2, 3, 4, ... cells from the plane; check it against the
+    grids they build."""
     import yaml
 
     from flexwing.campaign import load_config, steady_case
