@@ -6,8 +6,9 @@
 # (grid.dx_min_placing_surface) so that the surfaces lie exactly 2, 3 and 4 cells from the
 # centre line; nx dx_min = 2.91 and ny = 0.8 nx (rounded to even). Refinement ratios 1.50 and
 # 1.33. Local time steps and grid sequencing, residual 3e-6: the marches here are long
-# (about 26 000 local steps per grid), and the runs' last change per unit W is reported in the
-# table's iterative_change column. About 20 / 30 / 55 min per input on one thread.
+# (26 000 / 36 700 / about 60 000 local steps; the viscous limit sets the step, so their number
+# grows as dx_min^-2), and the runs' last change per unit W is in the table's iterative_change
+# column. About 20 min / 45 min / 2.1-2.5 h per input on one thread.
 body: {thickness: 0.02, kernel_width: 2.0, pitch_axis: 0.25, bdim_order: 1}
 baseflow: {local_time_step: true, residual_tol: 3.0e-6}
 steady_lift:
