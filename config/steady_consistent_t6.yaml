@@ -7,8 +7,7 @@
 # exactly 2, 3, 4 and 5 cells from the centre line; nx dx_min = 2.91 and ny = 0.8 nx.
 # Refinement ratios 1.50, 1.33 and 1.25. Local time steps and grid sequencing, residual 1e-6:
 # at 3e-6 the short sequenced marches on s3 leave the lift up to 6e-4 from its converged value,
-# which moves f0 by up to 2e-3. 12-15 min per input on one
-# thread at 3e-6.
+# which moves f0 by up to 2e-3. 12-15 min per input on one thread at 3e-6.
 body: {thickness: 0.06, kernel_width: 2.0, pitch_axis: 0.25, bdim_order: 1}
 baseflow: {local_time_step: true, residual_tol: 1.0e-6}
 steady_lift:
