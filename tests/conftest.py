@@ -20,14 +20,15 @@ ROOT = Path(__file__).resolve().parents[1]
 
 @pytest.fixture
 def overlay_config():
-    """`overlay_config("steady_lean_t2.yaml")`: config/config.yaml merged with that overlay of
-    config/ and validated against the workflow's schema, as `snakemake --configfile` sees it."""
+    """`overlay_config("steady_lean_t2.yaml", ...)`: config/config.yaml merged with those
+    overlays of config/ (later ones on top) and validated against the workflow's schema, as
+    `snakemake --configfile A B` sees it."""
     from flexwing.campaign import load_config
 
-    def load(overlay):
+    def load(*overlays):
         return load_config(
             ROOT / "config/config.yaml",
-            ROOT / "config" / overlay,
+            *(ROOT / "config" / o for o in overlays),
             schema=ROOT / "workflow/schemas/config.schema.yaml",
         )[0]
 

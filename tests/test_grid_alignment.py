@@ -95,39 +95,33 @@ def test_aligned_grid_refused_when_nodes_cannot_reach_the_edges():
         edge_aligned_coordinates(-10.0, 12.0, 96, 1.0, 0.02)
 
 
-def _grid_names(overlay):
-    """The names of an overlay's steady grids, in its order (finest last)."""
-    import yaml
-
-    text = yaml.safe_load((ROOT / "config" / overlay).read_text())
-    return list(text["steady_lift"]["grids"])
-
-
 @pytest.mark.parametrize(
-    "overlay",
+    "overlays",
     [
-        "steady_consistent.yaml",
-        "steady_consistent_t2.yaml",
-        "steady_consistent_t3.yaml",
-        "steady_consistent_t6.yaml",
-        "steady_consistent_t8.yaml",
-        "steady_lean_t2.yaml",
-        "steady_lean_t09.yaml",
+        ("steady_consistent.yaml",),
+        ("steady_consistent_t2.yaml",),
+        ("steady_consistent_t3.yaml",),
+        ("steady_consistent_t6.yaml",),
+        ("steady_consistent_t8.yaml",),
+        ("steady_lean_t2.yaml",),
+        ("steady_lean_t09.yaml", "steady_lean_t09_s5.yaml"),
     ],
+    ids=lambda overlays: "+".join(overlays),
 )
 def test_consistent_overlay_puts_edges_on_nodes_and_surfaces_at_whole_cells(
-    overlay, overlay_config
+    overlays, overlay_config
 ):
     """The consistent overlays (2.0, 3.0, 4.28, 6.0 and 8.55 % plates) and the lean ones (2.0
-    and 0.9 %) say their grids have nodes on both edges and the plate's surfaces 2, 3, 4, ...
-    cells from the plane; check it against the grids they build."""
-    from flexwing.campaign import steady_case
+    and 0.9 %, the latter with its fourth grid stacked on) say their grids have nodes on both
+    edges and the plate's surfaces 2, 3, 4, ... cells from the plane; check it against the
+    grids they build."""
+    from flexwing.campaign import steady_case, steady_grid_names
     from flexwing.dns.grid import cells_from_plane, dx_min_placing_surface
     from flexwing.dns.setup import build_body, build_grid
 
-    config = overlay_config(overlay)
-    for cells, name in enumerate(_grid_names(overlay), start=2):
-        case = validate_case(steady_case(config, name, "mode2"))
+    config = overlay_config(*overlays)
+    for cells, name in enumerate(steady_grid_names(config), start=2):
+        case = validate_case(steady_case(config, name, "mode1"))
         g = build_grid(case)
         assert np.count_nonzero(g.x == 0.0) == 1 and np.count_nonzero(g.x == 1.0) == 1
         half = build_body(case, g).h_eff
@@ -141,12 +135,13 @@ def test_consistent_overlay_puts_edges_on_nodes_and_surfaces_at_whole_cells(
         assert gc["dx_min"] == pytest.approx(dx, rel=1e-5)
 
 
-def _lean_grids(config, overlay):
-    from flexwing.campaign import steady_case
+def _lean_grids(config):
+    from flexwing.campaign import steady_case, steady_grid_names
     from flexwing.dns.setup import build_grid
 
     return [
-        build_grid(validate_case(steady_case(config, n, "mode1"))) for n in _grid_names(overlay)
+        build_grid(validate_case(steady_case(config, n, "mode1")))
+        for n in steady_grid_names(config)
     ]
 
 
@@ -167,7 +162,7 @@ def test_lean_2_percent_family_is_stretched_at_least_as_strongly_as_the_0_9_perc
     spacing there) and as strongly stretched (largest ratio, to 0.002) as the 0.9 % grids, and
     the finest 0.9 % grid as stretched as the paper's (about 5 % per cell)."""
     t2, t09 = (
-        [_stretch(g) for g in _lean_grids(overlay_config(name), name)]
+        [_stretch(g) for g in _lean_grids(overlay_config(name))]
         for name in ("steady_lean_t2.yaml", "steady_lean_t09.yaml")
     )
     for (r2, h2), (r09, h09) in zip(t2, t09, strict=True):
