@@ -103,7 +103,7 @@ def test_aligned_grid_refused_when_nodes_cannot_reach_the_edges():
         ("steady_consistent_t3.yaml",),
         ("steady_consistent_t6.yaml",),
         ("steady_consistent_t8.yaml",),
-        ("steady_lean_t2.yaml",),
+        ("steady_lean_t2.yaml", "steady_lean_t2_s5.yaml"),
         ("steady_lean_t09.yaml", "steady_lean_t09_s5.yaml"),
     ],
     ids=lambda overlays: "+".join(overlays),
@@ -112,7 +112,7 @@ def test_consistent_overlay_puts_edges_on_nodes_and_surfaces_at_whole_cells(
     overlays, overlay_config
 ):
     """The consistent overlays (2.0, 3.0, 4.28, 6.0 and 8.55 % plates) and the lean ones (2.0
-    and 0.9 %, the latter with its fourth grid stacked on) say their grids have nodes on both
+    and 0.9 %, each with its fourth grid stacked on) say their grids have nodes on both
     edges and the plate's surfaces 2, 3, 4, ... cells from the plane; check it against the
     grids they build."""
     from flexwing.campaign import steady_case, steady_grid_names
@@ -159,13 +159,14 @@ def test_lean_2_percent_family_is_stretched_at_least_as_strongly_as_the_0_9_perc
 ):
     """The lean 2 % family tests the lean 0.9 % family's stretching against the mildly stretched
     consistent family: level by level, its grids must be as coarse along the chord (largest
-    spacing there) and as strongly stretched (largest ratio, to 0.002) as the 0.9 % grids, and
-    the finest 0.9 % grid as stretched as the paper's (about 5 % per cell)."""
+    spacing there) and as strongly stretched (largest ratio, to 0.002) as the 0.9 % grids, the
+    fourth grids (s5) included, and the 0.9 % s4 as stretched as the paper's grid (about 5 % per
+    cell)."""
     t2, t09 = (
-        [_stretch(g) for g in _lean_grids(overlay_config(name))]
+        [_stretch(g) for g in _lean_grids(overlay_config(name, f"{name[:-5]}_s5.yaml"))]
         for name in ("steady_lean_t2.yaml", "steady_lean_t09.yaml")
     )
     for (r2, h2), (r09, h09) in zip(t2, t09, strict=True):
         assert h2 >= h09
         assert r2 >= r09 - 0.002
-    assert t09[-1][0] == pytest.approx(1.05, abs=0.005)  # measured 1.048
+    assert t09[-2][0] == pytest.approx(1.05, abs=0.005)  # measured 1.048
