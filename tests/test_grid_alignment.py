@@ -95,6 +95,11 @@ def test_aligned_grid_refused_when_nodes_cannot_reach_the_edges():
         edge_aligned_coordinates(-10.0, 12.0, 96, 1.0, 0.02)
 
 
+# the lean families with their fourth grids stacked on (as `--configfile A B`)
+LEAN_T2 = ("steady_lean_t2.yaml", "steady_lean_t2_s5.yaml")
+LEAN_T09 = ("steady_lean_t09.yaml", "steady_lean_t09_s5.yaml")
+
+
 @pytest.mark.parametrize(
     "overlays",
     [
@@ -103,8 +108,8 @@ def test_aligned_grid_refused_when_nodes_cannot_reach_the_edges():
         ("steady_consistent_t3.yaml",),
         ("steady_consistent_t6.yaml",),
         ("steady_consistent_t8.yaml",),
-        ("steady_lean_t2.yaml", "steady_lean_t2_s5.yaml"),
-        ("steady_lean_t09.yaml", "steady_lean_t09_s5.yaml"),
+        LEAN_T2,
+        LEAN_T09,
     ],
     ids=lambda overlays: "+".join(overlays),
 )
@@ -163,8 +168,8 @@ def test_lean_2_percent_family_is_stretched_at_least_as_strongly_as_the_0_9_perc
     fourth grids (s5) included, and the 0.9 % s4 as stretched as the paper's grid (about 5 % per
     cell)."""
     t2, t09 = (
-        [_stretch(g) for g in _lean_grids(overlay_config(name, f"{name[:-5]}_s5.yaml"))]
-        for name in ("steady_lean_t2.yaml", "steady_lean_t09.yaml")
+        [_stretch(g) for g in _lean_grids(overlay_config(*overlays))]
+        for overlays in (LEAN_T2, LEAN_T09)
     )
     for (r2, h2), (r09, h09) in zip(t2, t09, strict=True):
         assert h2 >= h09

@@ -343,16 +343,20 @@ CONSISTENT_T2_S4_MODE1 = 2.10365
 def test_lean_family_reaches_the_consistent_familys_finest_value_at_2_percent(
     tmp_path, overlay_config
 ):
-    """Check 6, mode 1, 2.0 % plate: the lean, paper-like family (config/steady_lean_t2.yaml,
-    stretched up to 10 / 6.5 / 5 % per cell), sequenced from an impulsive start, ends on its
-    finest grid within 0.5 % of the mildly stretched consistent family's finest grid, which
-    has 8x the cells and the same near-plate spacing and alignment. Reference: that run
-    (c200_s4, 2.10365). Measured: 2.10748 (+0.18 %), the lean values rising 2.0768 / 2.0971 /
-    2.1075 while the consistent ones fall (2.1428 / 2.1200 / 2.1037). About 13 min on one
-    thread."""
-    config = overlay_config("steady_lean_t2.yaml")
-    names = ("l200_s2", "l200_s3", "l200_s4")
+    """Check 6, mode 1, 2.0 % plate: the lean, paper-like family (config/steady_lean_t2.yaml
+    with its fourth grid, config/steady_lean_t2_s5.yaml; stretched up to 10 / 6.5 / 5 / 4 % per
+    cell), sequenced from an impulsive start, ends on its two finest grids within 0.5 % of the
+    mildly stretched consistent family's finest grid, which has the s4's near-plate spacing and
+    alignment and 8x its cells, and it converges: the values rise with shrinking steps.
+    Reference: that run (c200_s4, 2.10365). Measured: 2.0768 / 2.0971 / 2.1075 / 2.1104 (s4
+    +0.18 %, s5 +0.32 %; steps 0.020, 0.010, 0.003), while the consistent values fall (2.1428 /
+    2.1200 / 2.1037). About 35 min on one thread."""
+    config = overlay_config("steady_lean_t2.yaml", "steady_lean_t2_s5.yaml")
+    names = ("l200_s2", "l200_s3", "l200_s4", "l200_s5")
     values = [value for value, _ in _sequenced_coefficients(config, names, "mode1", tmp_path)]
-    print("mode1 lean s2 / s3 / s4: " + " / ".join(f"{v:.5f}" for v in values))
+    print("mode1 lean s2 / s3 / s4 / s5: " + " / ".join(f"{v:.5f}" for v in values))
+    assert values[-2] == pytest.approx(CONSISTENT_T2_S4_MODE1, rel=0.005)
     assert values[-1] == pytest.approx(CONSISTENT_T2_S4_MODE1, rel=0.005)
-    assert values[0] < values[1] < values[2]  # monotone: approaches from below
+    steps = np.diff(values)
+    assert np.all(steps > 0)  # monotone: approaches from below
+    assert np.all(np.abs(steps[1:]) < np.abs(steps[:-1]))  # converging
