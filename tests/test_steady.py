@@ -350,7 +350,7 @@ def test_lean_family_reaches_the_consistent_familys_finest_value_at_2_percent(
     alignment and 8x its cells, and it converges: the values rise with shrinking steps.
     Reference: that run (c200_s4, 2.10365). Measured: 2.0768 / 2.0971 / 2.1075 / 2.1104 (s4
     +0.18 %, s5 +0.32 %; steps 0.020, 0.010, 0.003), while the consistent values fall (2.1428 /
-    2.1200 / 2.1037). About 35 min on one thread."""
+    2.1200 / 2.1037). 21 min on two threads."""
     config = overlay_config("steady_lean_t2.yaml", "steady_lean_t2_s5.yaml")
     names = ("l200_s2", "l200_s3", "l200_s4", "l200_s5")
     values = [value for value, _ in _sequenced_coefficients(config, names, "mode1", tmp_path)]
