@@ -49,14 +49,33 @@ def test_default_config_is_the_laptop_campaign(default):
     assert campaign.maneuver_names(default) == ["combined"]
 
 
+# overlays stacked on another one (`--configfile BASE OVERLAY`): overlay -> base
+STACKED = {
+    "steady_lean_t2_s5.yaml": "steady_lean_t2.yaml",
+    "steady_lean_t09_s5.yaml": "steady_lean_t09.yaml",
+}
+
+
 def test_every_shipped_config_validates_and_builds_valid_cases():
     overlays = sorted(p.name for p in (ROOT / "config").glob("*.yaml") if p.name != "config.yaml")
     assert {"paper.yaml", "steady_fine.yaml", "steady_thickness.yaml"} <= set(overlays)
-    for extra in ([], *([o] for o in overlays)):
+    assert set(STACKED) | set(STACKED.values()) <= set(overlays)
+    for extra in ([], *([STACKED[o], o] if o in STACKED else [o] for o in overlays)):
         config = load(*extra)
         cases = campaign.all_cases(config, grid_convergence=True)
         for job, case in cases.items():
             validate_case(copy.deepcopy(case)), job
+
+
+@pytest.mark.parametrize("overlay", sorted(STACKED))
+def test_stacked_overlay_alone_is_refused_naming_the_grids_key(overlay):
+    """A fourth-grid overlay over config.yaml alone leaves a one-grid study: the schema's
+    three-grid minimum refuses it before any compute, naming steady_lift.grids."""
+    from snakemake.exceptions import WorkflowError
+
+    with pytest.raises(WorkflowError) as info:
+        load(overlay)
+    assert "['steady_lift']['grids']" in str(info.value.args)
 
 
 def test_paper_config_reproduces_the_paper(default):
