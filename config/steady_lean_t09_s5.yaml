@@ -4,8 +4,8 @@
 # The surfaces lie exactly 5 cells from the centre line (grid.dx_min_placing_surface with
 # cells = 5, ny = 414), nx dx_min = 0.43 and ny = 0.8 nx as on the three coarser grids:
 # 517 x 414 (214 k cells), largest x-ratio about 1.04. Only mode 1 is run (modes 2 and 3 are
-# nulled), on both threads: the sequence s2 -> s5 is about 0.7 M local steps, roughly
-# 1.5 h on this 2-core machine. Table and figure: results/tables/steady_lift_lean_t09_s5.csv.
+# nulled), on both threads: the sequence s2 -> s5 took 0.65 M local steps, 81 min on this
+# 2-core machine (s5: 50 min). Table and figure: results/tables/steady_lift_lean_t09_s5.csv.
 steady_lift:
   study: lean_t09_s5
   inputs: {mode2: null, mode3: null}
