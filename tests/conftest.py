@@ -18,6 +18,13 @@ import pytest
 ROOT = Path(__file__).resolve().parents[1]
 
 
+# lean family overlay -> the overlay that stacks its fourth grid on it (`--configfile A B`)
+FOURTH_GRID = {
+    "steady_lean_t2.yaml": "steady_lean_t2_s5.yaml",
+    "steady_lean_t09.yaml": "steady_lean_t09_s5.yaml",
+}
+
+
 @pytest.fixture
 def overlay_config():
     """`overlay_config("steady_lean_t2.yaml", ...)`: config/config.yaml merged with those

@@ -8,6 +8,7 @@ from pathlib import Path
 
 import pytest
 import yaml
+from conftest import FOURTH_GRID
 from snakemake.exceptions import WorkflowError
 
 from flexwing import campaign
@@ -50,10 +51,7 @@ def test_default_config_is_the_laptop_campaign(default):
 
 
 # overlays stacked on another one (`--configfile BASE OVERLAY`): overlay -> base
-STACKED = {
-    "steady_lean_t2_s5.yaml": "steady_lean_t2.yaml",
-    "steady_lean_t09_s5.yaml": "steady_lean_t09.yaml",
-}
+STACKED = {overlay: base for base, overlay in FOURTH_GRID.items()}
 
 
 def test_every_shipped_config_validates_and_builds_valid_cases():
@@ -71,8 +69,6 @@ def test_every_shipped_config_validates_and_builds_valid_cases():
 def test_stacked_overlay_alone_is_refused_naming_the_grids_key(overlay):
     """A fourth-grid overlay over config.yaml alone leaves a one-grid study: the schema's
     three-grid minimum refuses it before any compute, naming steady_lift.grids."""
-    from snakemake.exceptions import WorkflowError
-
     with pytest.raises(WorkflowError) as info:
         load(overlay)
     assert "['steady_lift']['grids']" in str(info.value.args)

@@ -4,6 +4,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from conftest import FOURTH_GRID
 
 from flexwing.dns.case import CaseError, validate_case
 from flexwing.dns.gas import Gas
@@ -96,8 +97,9 @@ def test_aligned_grid_refused_when_nodes_cannot_reach_the_edges():
 
 
 # the lean families with their fourth grids stacked on (as `--configfile A B`)
-LEAN_T2 = ("steady_lean_t2.yaml", "steady_lean_t2_s5.yaml")
-LEAN_T09 = ("steady_lean_t09.yaml", "steady_lean_t09_s5.yaml")
+LEAN_T2, LEAN_T09 = (
+    (base, FOURTH_GRID[base]) for base in ("steady_lean_t2.yaml", "steady_lean_t09.yaml")
+)
 
 
 @pytest.mark.parametrize(

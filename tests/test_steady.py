@@ -5,6 +5,7 @@ import math
 
 import numpy as np
 import pytest
+from conftest import FOURTH_GRID
 
 from flexwing import plots
 from flexwing.dns import CaseError
@@ -351,8 +352,10 @@ def test_lean_family_reaches_the_consistent_familys_finest_value_at_2_percent(
     Reference: that run (c200_s4, 2.10365). Measured: 2.0768 / 2.0971 / 2.1075 / 2.1104 (s4
     +0.18 %, s5 +0.32 %; steps 0.020, 0.010, 0.003), while the consistent values fall (2.1428 /
     2.1200 / 2.1037). 21 min on two threads."""
-    config = overlay_config("steady_lean_t2.yaml", "steady_lean_t2_s5.yaml")
-    names = ("l200_s2", "l200_s3", "l200_s4", "l200_s5")
+    from flexwing.campaign import steady_grid_names
+
+    config = overlay_config("steady_lean_t2.yaml", FOURTH_GRID["steady_lean_t2.yaml"])
+    names = steady_grid_names(config)  # l200_s2 ... l200_s5
     values = [value for value, _ in _sequenced_coefficients(config, names, "mode1", tmp_path)]
     print("mode1 lean s2 / s3 / s4 / s5: " + " / ".join(f"{v:.5f}" for v in values))
     assert values[-2] == pytest.approx(CONSISTENT_T2_S4_MODE1, rel=0.005)
