@@ -24,6 +24,12 @@ FOURTH_GRID = {
     "steady_lean_t09.yaml": "steady_lean_t09_s5.yaml",
 }
 
+# every overlay that is stacked on another one -> its base: the fourth-grid overlays above and
+# the 0.9 % fourth grid run for mode 2 (same grid as steady_lean_t09_s5.yaml, other input)
+STACKED = {overlay: base for base, overlay in FOURTH_GRID.items()} | {
+    "steady_lean_t09_s5_mode2.yaml": "steady_lean_t09.yaml"
+}
+
 
 @pytest.fixture
 def overlay_config():

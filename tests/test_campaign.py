@@ -8,7 +8,7 @@ from pathlib import Path
 
 import pytest
 import yaml
-from conftest import FOURTH_GRID
+from conftest import STACKED
 from snakemake.exceptions import WorkflowError
 
 from flexwing import campaign
@@ -50,10 +50,6 @@ def test_default_config_is_the_laptop_campaign(default):
     assert campaign.maneuver_names(default) == ["combined"]
 
 
-# overlays stacked on another one (`--configfile BASE OVERLAY`): overlay -> base
-STACKED = {overlay: base for base, overlay in FOURTH_GRID.items()}
-
-
 def test_every_shipped_config_validates_and_builds_valid_cases():
     overlays = sorted(p.name for p in (ROOT / "config").glob("*.yaml") if p.name != "config.yaml")
     assert {"paper.yaml", "steady_fine.yaml", "steady_thickness.yaml"} <= set(overlays)
@@ -72,6 +68,23 @@ def test_stacked_overlay_alone_is_refused_naming_the_grids_key(overlay):
     with pytest.raises(WorkflowError) as info:
         load(overlay)
     assert "['steady_lift']['grids']" in str(info.value.args)
+
+
+def test_mode2_fourth_grid_is_the_mode1_fourth_grid_for_mode2_alone():
+    """steady_lean_t09_s5_mode2.yaml repeats the fourth grid of steady_lean_t09_s5.yaml: the
+    two studies must run on the same l090_s5 (same case but the input), each on its own input
+    and table."""
+    mode1 = load("steady_lean_t09.yaml", "steady_lean_t09_s5.yaml")
+    mode2 = load("steady_lean_t09.yaml", "steady_lean_t09_s5_mode2.yaml")
+    assert campaign.steady_grid_names(mode2) == campaign.steady_grid_names(mode1)
+    assert campaign.steady_grid_names(mode2)[-1] == "l090_s5"
+    assert campaign.steady_labels(mode1) == ["mode1"]
+    assert campaign.steady_labels(mode2) == ["mode2"]
+    assert campaign.steady_study_name(mode2) != campaign.steady_study_name(mode1)
+    for grid in campaign.steady_grid_names(mode2):
+        a = campaign.steady_case(mode1, grid, "mode1")
+        b = campaign.steady_case(mode2, grid, "mode2")
+        assert a["grid"] == b["grid"] and a["body"] == b["body"], grid
 
 
 def test_paper_config_reproduces_the_paper(default):
