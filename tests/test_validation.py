@@ -203,6 +203,26 @@ def test_grid_convergence_known_order():
     assert not gc3["monotone"] and math.isnan(gc3["order"])
 
 
+def test_grid_convergence_reports_no_order_for_steps_that_grow_with_refinement():
+    """Steps of one sign that grow toward the fine grid (monotone divergence, Stern et al.
+    2001: R = e21 / e32 > 1 at a constant ratio) have no positive order. Celik's |ln| would
+    turn them into a large false order and a tiny GCI; none may be claimed. Measured case: the
+    0.9 % lean mode 2 steady lift on s3-s5 (steps +0.0003, then +0.0070)."""
+    h = [0.0014026416, 0.0010496747, 0.0008387879]
+    for f in ([2.0775432, 2.0778359, 2.0848170], [1.0, 1.01, 1.03]):
+        gc = validation.grid_convergence(f, h)
+        assert not gc["monotone"] and math.isnan(gc["order"]), f
+        assert math.isnan(gc["extrapolated"]) and math.isnan(gc["gci_fine"]), f
+    gc = validation.grid_convergence([1.0, 1.01, 1.03], [0.1, 0.05, 0.025])
+    assert not gc["monotone"] and math.isnan(gc["order"])
+    # a converging first-order law whose fine ratio is the larger: the fine step is the larger
+    # one (|e21| > |e32|), and yet the order is 1
+    h3 = [0.0275, 0.025, 0.0125]  # r32 = 1.1, r21 = 2
+    gc = validation.grid_convergence([1.0 + 0.5 * x for x in h3], h3)
+    assert gc["monotone"] and gc["order"] == pytest.approx(1.0, rel=1e-6)
+    assert gc["extrapolated"] == pytest.approx(1.0, rel=1e-9)
+
+
 def test_mixed_order_extrapolation_recovers_a_first_plus_second_order_law():
     """f = f0 + a h + b h^2 with a and b of opposite sign (as in the steady camber lift):
     the fit returns f0, a, b exactly; a single power law sees a false low order there."""

@@ -378,9 +378,15 @@ def grid_convergence(values: Sequence[float], h: Sequence[float], safety: float 
 
     ``values`` of one quantity on grids with representative spacing ``h`` (any order; the three
     smallest h are used). Returns p (observed order), the extrapolated value, the GCI of the
-    finest grid (relative) and the relative error of every grid against the extrapolation. For
-    non-monotone convergence p is NaN and the extrapolation is not attempted.
+    finest grid (relative) and the relative error of every grid against the extrapolation.
+    The order solves e32 / e21 = r21^p (r32^p - 1) / (r21^p - 1) (Celik et al. 2008, their
+    fixed point without its absolute value). It has a root p > 0 only for steps of one sign
+    with e32 / e21 > ln r32 / ln r21 (at a constant ratio: the fine step the smaller). Otherwise
+    (oscillating steps, or steps that grow toward the fine grid) p is NaN, ``monotone`` is
+    False and no extrapolation is attempted.
     """
+    from scipy.optimize import brentq
+
     h = np.asarray(h, float)
     v = np.asarray(values, float)
     if h.size < 3:
@@ -388,20 +394,22 @@ def grid_convergence(values: Sequence[float], h: Sequence[float], safety: float 
     idx = np.argsort(h)[:3]
     (h1, h2, h3), (f1, f2, f3) = h[idx], v[idx]
     r21, r32 = h2 / h1, h3 / h2
+    if not (r21 > 1 and r32 > 1):
+        raise ValueError("the three finest grids need distinct spacings")
     e21, e32 = f2 - f1, f3 - f2
     out = {"h": h.tolist(), "values": v.tolist(), "r21": float(r21), "r32": float(r32)}
-    if e21 == 0 or e32 == 0 or np.sign(e21) != np.sign(e32):
+    l21, l32 = math.log(r21), math.log(r32)
+    ratio = e32 / e21 if e21 != 0 else math.nan
+
+    def excess(p):  # log of the law's step ratio at order p, minus the measured one
+        return p * l21 + math.log(math.expm1(p * l32) / math.expm1(p * l21)) - math.log(ratio)
+
+    p_max = 50.0
+    if not (ratio > 0 and excess(1e-9) < 0 < excess(p_max)):
         out.update(order=math.nan, extrapolated=math.nan, gci_fine=math.nan, monotone=False)
         out["rel_error"] = [math.nan] * h.size
         return out
-    # fixed-point solution of Celik et al. (2008) for unequal refinement ratios
-    p = abs(math.log(abs(e32 / e21))) / math.log(r21)
-    for _ in range(100):
-        q = math.log((r21**p - 1) / (r32**p - 1))
-        p_new = abs(math.log(abs(e32 / e21)) + q) / math.log(r21)
-        if abs(p_new - p) < 1e-12:
-            break
-        p = p_new
+    p = brentq(excess, 1e-9, p_max, xtol=1e-14, rtol=1e-13)
     f_ext = f1 + (f1 - f2) / (r21**p - 1)
     gci = safety * abs((f1 - f2) / f1) / (r21**p - 1) if f1 != 0 else math.nan
     out.update(order=float(p), extrapolated=float(f_ext), gci_fine=float(gci), monotone=True)
