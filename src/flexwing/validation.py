@@ -382,8 +382,8 @@ def grid_convergence(values: Sequence[float], h: Sequence[float], safety: float 
     The order solves e32 / e21 = r21^p (r32^p - 1) / (r21^p - 1) (Celik et al. 2008, their
     fixed point without its absolute value). It has a root p > 0 only for steps of one sign
     with e32 / e21 > ln r32 / ln r21 (at a constant ratio: the fine step the smaller). Otherwise
-    (oscillating steps, or steps that grow toward the fine grid) p is NaN, ``monotone`` is
-    False and no extrapolation is attempted.
+    (oscillating steps, steps that grow toward the fine grid, or an order above 50) p is NaN,
+    ``monotone`` is False and no extrapolation is attempted.
     """
     from scipy.optimize import brentq
 
