@@ -25,9 +25,10 @@ FOURTH_GRID = {
 }
 
 # every overlay that is stacked on another one -> its base: the fourth-grid overlays above and
-# the 0.9 % fourth grid run for mode 2 (same grid as steady_lean_t09_s5.yaml, other input)
+# the 0.9 % fourth grid run for modes 2 and 3 (same grid as steady_lean_t09_s5.yaml)
+SAME_FOURTH_GRID = {2: "steady_lean_t09_s5_mode2.yaml", 3: "steady_lean_t09_s5_mode3.yaml"}
 STACKED = {overlay: base for base, overlay in FOURTH_GRID.items()} | {
-    "steady_lean_t09_s5_mode2.yaml": "steady_lean_t09.yaml"
+    overlay: "steady_lean_t09.yaml" for overlay in SAME_FOURTH_GRID.values()
 }
 
 

@@ -8,7 +8,7 @@ from pathlib import Path
 
 import pytest
 import yaml
-from conftest import STACKED
+from conftest import SAME_FOURTH_GRID, STACKED
 from snakemake.exceptions import WorkflowError
 
 from flexwing import campaign
@@ -70,20 +70,21 @@ def test_stacked_overlay_alone_is_refused_naming_the_grids_key(overlay):
     assert "['steady_lift']['grids']" in str(info.value.args)
 
 
-def test_mode2_fourth_grid_is_the_mode1_fourth_grid_for_mode2_alone():
-    """steady_lean_t09_s5_mode2.yaml repeats the fourth grid of steady_lean_t09_s5.yaml: the
-    two studies must run on the same l090_s5 (same case but the input), each on its own input
+@pytest.mark.parametrize("mode", sorted(SAME_FOURTH_GRID))
+def test_other_modes_run_the_mode1_fourth_grid_alone(mode):
+    """steady_lean_t09_s5_mode{2,3}.yaml repeat the fourth grid of steady_lean_t09_s5.yaml:
+    the studies must run on the same l090_s5 (same case but the input), each on its own input
     and table."""
     mode1 = load("steady_lean_t09.yaml", "steady_lean_t09_s5.yaml")
-    mode2 = load("steady_lean_t09.yaml", "steady_lean_t09_s5_mode2.yaml")
-    assert campaign.steady_grid_names(mode2) == campaign.steady_grid_names(mode1)
-    assert campaign.steady_grid_names(mode2)[-1] == "l090_s5"
+    other = load("steady_lean_t09.yaml", SAME_FOURTH_GRID[mode])
+    assert campaign.steady_grid_names(other) == campaign.steady_grid_names(mode1)
+    assert campaign.steady_grid_names(other)[-1] == "l090_s5"
     assert campaign.steady_labels(mode1) == ["mode1"]
-    assert campaign.steady_labels(mode2) == ["mode2"]
-    assert campaign.steady_study_name(mode2) != campaign.steady_study_name(mode1)
-    for grid in campaign.steady_grid_names(mode2):
+    assert campaign.steady_labels(other) == [f"mode{mode}"]
+    assert campaign.steady_study_name(other) != campaign.steady_study_name(mode1)
+    for grid in campaign.steady_grid_names(other):
         a = campaign.steady_case(mode1, grid, "mode1")
-        b = campaign.steady_case(mode2, grid, "mode2")
+        b = campaign.steady_case(other, grid, f"mode{mode}")
         assert a["grid"] == b["grid"] and a["body"] == b["body"], grid
 
 

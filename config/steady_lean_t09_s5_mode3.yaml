@@ -1,0 +1,13 @@
+# `snakemake steady_lift --configfile config/steady_lean_t09.yaml
+# config/steady_lean_t09_s5_mode3.yaml --cores 2` (stacked on the 0.9 % lean overlay): the
+# fourth grid of config/steady_lean_t09_s5.yaml (l090_s5, 517 x 414, surfaces exactly 5 cells
+# from the centre line) for mode 3, whose three-grid sequence (s2-s4) gives only a bracket
+# (0.46-0.50). Only mode 3 is run (modes 1 and 2 are nulled), on both threads: expect about
+# 1.6 h for the sequence s2 -> s5, as for mode 2. Not run yet.
+# Table and figure: results/tables/steady_lift_lean_t09_s5_mode3.csv.
+steady_lift:
+  study: lean_t09_s5_mode3
+  inputs: {mode1: null, mode2: null}
+  grids:
+    l090_s5: {nx: 517, ny: 414, dx_min: 0.0008322656, align_edges: true}
+resources: {dns_threads: 2}
