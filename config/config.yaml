@@ -82,19 +82,16 @@ grid_convergence:
     medium: {nx: 200, ny: 160, dx_min: 0.015}
     fine: {nx: 282, ny: 226, dx_min: 0.0106}
 
-# `snakemake steady_lift` (validation check 6): the plate held at 1 deg incidence and at each
-# static camber mode (W = 0.0017453, the pulse amplitude) until steady, on the grid_convergence
-# grids (grids: null). About 12 min on 2 cores.
+# `snakemake steady_lift` (validation check 6): the plate held steady at each input on the grids
+# of each study named here; the studies are defined in config/studies/{name}.yaml (the default
+# one holds pitch and modes 1-3 on the grid_convergence grids, about 12 min on 2 cores).
 steady_lift:
-  mach: 0.2
-  inputs: {pitch: 0.0174533, mode1: 0.0017453, mode2: 0.0017453, mode3: 0.0017453}
-  grids: null
+  studies: [default]
 
 # `snakemake thickness_trend` (check 6 at the plate's own thickness): the grid-converged camber
-# lift of the consistent studies at four fixed thicknesses (run first: `snakemake steady_lift
-# --configfile config/steady_consistent_t3.yaml`, likewise steady_consistent.yaml, _t6, _t8),
-# fitted by laws in t and sqrt(t) and taken to the 0.9 % plate, each with a holdout. The target
-# is written out so that the overlays, which change body.thickness, do not move it.
+# lift of four consistent studies at fixed thicknesses (config/studies/consistent*.yaml, built
+# in the same DAG: several hours on 2 cores), fitted by laws in t and sqrt(t) and taken to the
+# 0.9 % plate, each with a holdout.
 thickness_trend:
   studies: [consistent_t3, consistent, consistent_t6, consistent_t8]
   target: 0.009

@@ -18,35 +18,27 @@ import pytest
 ROOT = Path(__file__).resolve().parents[1]
 
 
-# lean family overlay -> the overlay that stacks its fourth grid on it (`--configfile A B`)
-FOURTH_GRID = {
-    "steady_lean_t2.yaml": "steady_lean_t2_s5.yaml",
-    "steady_lean_t09.yaml": "steady_lean_t09_s5.yaml",
-}
+# the rule scripts import their helper module (`from _common import ...`) as under Snakemake,
+# which puts their folder on sys.path
+sys.path.insert(0, str(ROOT / "workflow" / "scripts"))
 
-# every overlay that is stacked on another one -> its base: the fourth-grid overlays above and
-# the 0.9 % fourth grid run for modes 2 and 3 (same grid as steady_lean_t09_s5.yaml)
-SAME_FOURTH_GRID = {2: "steady_lean_t09_s5_mode2.yaml", 3: "steady_lean_t09_s5_mode3.yaml"}
-STACKED = {overlay: base for base, overlay in FOURTH_GRID.items()} | {
-    overlay: "steady_lean_t09.yaml" for overlay in SAME_FOURTH_GRID.values()
-}
+SCHEMA = ROOT / "workflow" / "schemas" / "config.schema.yaml"
+STUDIES = ROOT / "config" / "studies"
+
+
+def load_campaign(*extra, overrides=None):
+    """config/config.yaml with the overlays ``extra`` (paths) and ``overrides`` on top, the
+    studies of config/studies read in, validated and checked as the workflow does."""
+    from flexwing.config import load_config
+
+    paths = [ROOT / "config" / "config.yaml", *extra]
+    return load_config(*paths, schema=SCHEMA, studies=STUDIES, overrides=overrides)[0]
 
 
 @pytest.fixture
-def overlay_config():
-    """`overlay_config("steady_lean_t2.yaml", ...)`: config/config.yaml merged with those
-    overlays of config/ (later ones on top) and validated against the workflow's schema, as
-    `snakemake --configfile A B` sees it."""
-    from flexwing.campaign import load_config
-
-    def load(*overlays):
-        return load_config(
-            ROOT / "config/config.yaml",
-            *(ROOT / "config" / o for o in overlays),
-            schema=ROOT / "workflow/schemas/config.schema.yaml",
-        )[0]
-
-    return load
+def campaign_config():
+    """`campaign_config(overrides=...)`: :func:`load_campaign` as a fixture."""
+    return load_campaign
 
 
 @pytest.fixture

@@ -4,12 +4,19 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from conftest import FOURTH_GRID
 
+from flexwing.cases import steady_case, study_grid_names
 from flexwing.dns.case import CaseError, validate_case
 from flexwing.dns.gas import Gas
-from flexwing.dns.grid import edge_aligned_coordinates, plate_grid, stretched_coordinates
+from flexwing.dns.grid import (
+    cells_from_plane,
+    dx_min_placing_surface,
+    edge_aligned_coordinates,
+    plate_grid,
+    stretched_coordinates,
+)
 from flexwing.dns.run import _baseflow_key
+from flexwing.dns.setup import build_body, build_grid
 from flexwing.dns.solver import Solver
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -96,44 +103,30 @@ def test_aligned_grid_refused_when_nodes_cannot_reach_the_edges():
         edge_aligned_coordinates(-10.0, 12.0, 96, 1.0, 0.02)
 
 
-# the lean families with their fourth grids stacked on (as `--configfile A B`)
-LEAN_T2, LEAN_T09 = (
-    (base, FOURTH_GRID[base]) for base in ("steady_lean_t2.yaml", "steady_lean_t09.yaml")
-)
-
-
 @pytest.mark.parametrize(
-    "overlays",
+    "study",
     [
-        ("steady_consistent.yaml",),
-        ("steady_consistent_t2.yaml",),
-        ("steady_consistent_t3.yaml",),
-        ("steady_consistent_t6.yaml",),
-        ("steady_consistent_t8.yaml",),
-        LEAN_T2,
-        LEAN_T09,
+        "consistent",
+        "consistent_t2",
+        "consistent_t3",
+        "consistent_t6",
+        "consistent_t8",
+        "lean_t2",
+        "lean_t09",
     ],
-    ids=lambda overlays: "+".join(overlays),
 )
-def test_consistent_overlay_puts_edges_on_nodes_and_surfaces_at_whole_cells(
-    overlays, overlay_config
-):
-    """The consistent overlays (2.0, 3.0, 4.28, 6.0 and 8.55 % plates) and the lean ones (2.0
-    and 0.9 %, each with its fourth grid stacked on) say their grids have nodes on both
-    edges and the plate's surfaces 2, 3, 4, ... cells from the plane; check it against the
-    grids they build."""
-    from flexwing.campaign import steady_case, steady_grid_names
-    from flexwing.dns.grid import cells_from_plane, dx_min_placing_surface
-    from flexwing.dns.setup import build_body, build_grid
-
-    config = overlay_config(*overlays)
-    for cells, name in enumerate(steady_grid_names(config), start=2):
-        case = validate_case(steady_case(config, name, "mode1"))
+def test_consistent_study_puts_edges_on_nodes_and_surfaces_at_whole_cells(study, campaign_config):
+    """The consistent studies (2.0, 3.0, 4.28, 6.0 and 8.55 % plates) and the lean ones (2.0
+    and 0.9 %, each with its fourth grid) say their grids have nodes on both edges and the
+    plate's surfaces 2, 3, 4, ... cells from the plane; check it against the grids they build."""
+    config = campaign_config()
+    for cells, name in enumerate(study_grid_names(config, study), start=2):
+        case = validate_case(steady_case(config, study, name, "mode1"))
         g = build_grid(case)
         assert np.count_nonzero(g.x == 0.0) == 1 and np.count_nonzero(g.x == 1.0) == 1
         half = build_body(case, g).h_eff
         assert half == pytest.approx(0.5 * case["body"]["thickness"])  # not the kernel's limit
-        # the overlay gives dx_min to 6 significant digits: the surface to about 1e-5 cell
+        # the study gives dx_min to 6 significant digits: the surface to about 1e-5 cell
         assert cells_from_plane(g, half) == pytest.approx(cells, abs=1e-4)
         gc = case["grid"]
         dx = dx_min_placing_surface(
@@ -142,13 +135,10 @@ def test_consistent_overlay_puts_edges_on_nodes_and_surfaces_at_whole_cells(
         assert gc["dx_min"] == pytest.approx(dx, rel=1e-5)
 
 
-def _lean_grids(config):
-    from flexwing.campaign import steady_case, steady_grid_names
-    from flexwing.dns.setup import build_grid
-
+def _lean_grids(config, study):
     return [
-        build_grid(validate_case(steady_case(config, n, "mode1")))
-        for n in steady_grid_names(config)
+        build_grid(validate_case(steady_case(config, study, n, "mode1")))
+        for n in study_grid_names(config, study)
     ]
 
 
@@ -162,17 +152,15 @@ def _stretch(g):
 
 
 def test_lean_2_percent_family_is_stretched_at_least_as_strongly_as_the_0_9_percent_one(
-    overlay_config,
+    campaign_config,
 ):
     """The lean 2 % family tests the lean 0.9 % family's stretching against the mildly stretched
     consistent family: level by level, its grids must be as coarse along the chord (largest
     spacing there) and as strongly stretched (largest ratio, to 0.002) as the 0.9 % grids, the
     fourth grids (s5) included, and the 0.9 % s4 as stretched as the paper's grid (about 5 % per
     cell)."""
-    t2, t09 = (
-        [_stretch(g) for g in _lean_grids(overlay_config(*overlays))]
-        for overlays in (LEAN_T2, LEAN_T09)
-    )
+    config = campaign_config()
+    t2, t09 = ([_stretch(g) for g in _lean_grids(config, s)] for s in ("lean_t2", "lean_t09"))
     for (r2, h2), (r09, h09) in zip(t2, t09, strict=True):
         assert h2 >= h09
         assert r2 >= r09 - 0.002

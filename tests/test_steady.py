@@ -5,9 +5,9 @@ import math
 
 import numpy as np
 import pytest
-from conftest import FOURTH_GRID
 
 from flexwing import plots
+from flexwing.cases import steady_case, study_grid_names
 from flexwing.dns import CaseError
 from flexwing.dns.forces import control_volume_forces
 from flexwing.dns.run import run_steady
@@ -285,7 +285,7 @@ def test_momentum_balance_refuses_a_body_outside_its_box():
     assert np.isfinite(build_solver(case).momentum_balance()).all()
 
 
-# config/steady_consistent.yaml's four grids (s2-s5: 282 x 226 to 700 x 560; local steps, grid
+# config/studies/consistent.yaml's four grids (s2-s5: 282 x 226 to 700 x 560; local steps, grid
 # sequencing, residual 1e-6), per unit W, 4.28 % plate: the first- plus second-order law
 # f0 + a h + b h^2 fitted to all four (validation.mixed_order_extrapolation; README, "Sub-cell
 # position of the edges and surfaces"). Misfit 2e-6 to 3.4e-4; the law fitted to s2-s4 predicts
@@ -297,14 +297,12 @@ CONSISTENT_LAW = {
 }
 
 
-def _sequenced_coefficients(config, names, label, tmp_path):
-    """Steady runs of one input on an overlay's grids, coarsest first, each started from the
-    one before it (grid sequencing, as `steady_lift.sequence`): (C_L per unit input, dx_min)."""
-    from flexwing.campaign import steady_case
-
+def _sequenced_coefficients(config, study, names, label, tmp_path):
+    """Steady runs of one input on a study's grids, coarsest first, each started from the
+    one before it (grid sequencing, as the study's `sequence`): (C_L per unit input, dx_min)."""
     runs, initial = [], None
     for name in names:
-        case = steady_case(config, name, label)
+        case = steady_case(config, study, name, label)
         case["run"]["progress_seconds"] = 60.0
         ds = run_steady(case, tmp_path / f"{name}.nc", initial=initial)
         runs.append((steady_coefficients(ds)["coefficient"], ds.attrs["grid_dx_min"]))
@@ -314,9 +312,9 @@ def _sequenced_coefficients(config, names, label, tmp_path):
 
 @pytest.mark.physics
 @pytest.mark.parametrize("label", ["mode1", "mode2", "mode3"])
-def test_camber_lift_converges_on_the_consistent_family(label, tmp_path, overlay_config):
+def test_camber_lift_converges_on_the_consistent_family(label, tmp_path, campaign_config):
     """Check 6, modes 1-3: on a grid family with nodes on the edges and the surfaces at whole
-    cells (config/steady_consistent.yaml) the two coarsest grids (s2, s3), run here from an
+    cells (config/studies/consistent.yaml) the two coarsest grids (s2, s3), run here from an
     impulsive start and by sequencing, lie on the convergence law f0 + a h + b h^2 of the
     four-grid study, and s3 is nearer its limit f0 than s2. Reference: the converged
     four-grid fit (its limit f0 is the grid-converged lift of the 4.28 % plate); tolerance
@@ -324,9 +322,9 @@ def test_camber_lift_converges_on_the_consistent_family(label, tmp_path, overlay
     2e-4. The sub-cell-position errors the test must catch are 0.3-8 % (README), and on the
     fixed-thickness family, whose grids put edges and surfaces at different sub-cell
     positions, modes 2 and 3 scattered by 7 % and 20 % and no such law held."""
-    config = overlay_config("steady_consistent.yaml")
+    config = campaign_config()
     f0, a, b = CONSISTENT_LAW[label]
-    runs = _sequenced_coefficients(config, ("c428_s2", "c428_s3"), label, tmp_path)
+    runs = _sequenced_coefficients(config, "consistent", ("c428_s2", "c428_s3"), label, tmp_path)
     for value, h in runs:
         law = f0 + a * h + b * h**2
         print(f"{label}: {value:.5f}, law {law:.5f}, limit {f0:.5f}")
@@ -335,28 +333,27 @@ def test_camber_lift_converges_on_the_consistent_family(label, tmp_path, overlay
     assert abs(values[1] - f0) < abs(values[0] - f0)  # monotone toward the limit
 
 
-# config/steady_consistent_t2.yaml's finest grid (c200_s4, 1184 x 948, mildly stretched, 8x the
+# config/studies/consistent_t2.yaml's finest grid (c200_s4, 1184 x 948, mildly stretched, 8x the
 # cells of the lean s4): mode 1 per unit W, residual 3e-6 (README, "A family at 2 %").
 CONSISTENT_T2_S4_MODE1 = 2.10365
 
 
 @pytest.mark.physics
 def test_lean_family_reaches_the_consistent_familys_finest_value_at_2_percent(
-    tmp_path, overlay_config
+    tmp_path, campaign_config
 ):
-    """Check 6, mode 1, 2.0 % plate: the lean, paper-like family (config/steady_lean_t2.yaml
-    with its fourth grid, config/steady_lean_t2_s5.yaml; stretched up to 10 / 6.5 / 5 / 4 % per
+    """Check 6, mode 1, 2.0 % plate: the lean, paper-like family (config/studies/lean_t2.yaml,
+    four grids; stretched up to 10 / 6.5 / 5 / 4 % per
     cell), sequenced from an impulsive start, ends on its two finest grids within 0.5 % of the
     mildly stretched consistent family's finest grid, which has the s4's near-plate spacing and
     alignment and 8x its cells, and it converges: the values rise with shrinking steps.
     Reference: that run (c200_s4, 2.10365). Measured: 2.0768 / 2.0971 / 2.1075 / 2.1104 (s4
     +0.18 %, s5 +0.32 %; steps 0.020, 0.010, 0.003), while the consistent values fall (2.1428 /
     2.1200 / 2.1037). 21 min on two threads."""
-    from flexwing.campaign import steady_grid_names
-
-    config = overlay_config("steady_lean_t2.yaml", FOURTH_GRID["steady_lean_t2.yaml"])
-    names = steady_grid_names(config)  # l200_s2 ... l200_s5
-    values = [value for value, _ in _sequenced_coefficients(config, names, "mode1", tmp_path)]
+    config = campaign_config()
+    names = study_grid_names(config, "lean_t2")  # l200_s2 ... l200_s5
+    runs = _sequenced_coefficients(config, "lean_t2", names, "mode1", tmp_path)
+    values = [value for value, _ in runs]
     print("mode1 lean s2 / s3 / s4 / s5: " + " / ".join(f"{v:.5f}" for v in values))
     assert values[-2] == pytest.approx(CONSISTENT_T2_S4_MODE1, rel=0.005)
     assert values[-1] == pytest.approx(CONSISTENT_T2_S4_MODE1, rel=0.005)

@@ -8,8 +8,9 @@ import sys
 from pathlib import Path
 
 import pytest
+from conftest import load_campaign
 
-from flexwing import campaign
+from flexwing.cases import job_counts as planned_counts
 
 ROOT = Path(__file__).resolve().parents[1]
 SNAKEMAKE = [sys.executable, "-m", "snakemake"]
@@ -37,13 +38,8 @@ def job_counts(*args: str) -> dict[str, int]:
 
 
 def expected(config_overrides=None, *files):
-    paths = [ROOT / "config" / "config.yaml", *[ROOT / "config" / f for f in files]]
-    config, _ = campaign.load_config(
-        *paths,
-        schema=ROOT / "workflow" / "schemas" / "config.schema.yaml",
-        overrides=config_overrides,
-    )
-    return campaign.job_counts(config)
+    config = load_campaign(*[ROOT / f for f in files], overrides=config_overrides)
+    return planned_counts(config)
 
 
 def check(counts, want):
@@ -63,8 +59,8 @@ def test_default_campaign_dag():
 
 
 def test_sweep_config_fans_out_to_eight_pulses():
-    counts = job_counts("--configfile", "config/test_sweep.yaml")
-    check(counts, expected(None, "test_sweep.yaml"))
+    counts = job_counts("--configfile", "tests/configs/sweep.yaml")
+    check(counts, expected(None, "tests/configs/sweep.yaml"))
     check(counts, {"baseflow": 2, "pulse": 8, "identify": 8, "rom": 2, "sine": 32, "bode": 8})
     assert counts["pulse_vs_mach"] == 1 and counts["pulse_vs_mode"] == 1
 
@@ -83,41 +79,38 @@ def test_grid_convergence_target():
 
 
 def test_steady_lift_grid_sequencing_chains_the_grids():
-    """config/steady_fine.yaml: six grids x two inputs; with sequence, asking for the finest
-    grid's run of one input brings in the five coarser ones it starts from."""
-    counts = job_counts("steady_lift", "--configfile", "config/steady_fine.yaml")
-    check(counts, {"steady_run": 12, "steady_lift": 1})
-    counts = job_counts(
-        "results/steady_lift/x3fine/mode1.nc", "--configfile", "config/steady_fine.yaml"
-    )
+    """Study `fine` (config/studies/fine.yaml): six grids x two inputs; with sequence, asking for
+    the finest grid's run of one input brings in the five coarser ones it starts from."""
+    counts = job_counts("steady_lift", "--config", "steady_lift={studies: [fine]}")
+    check(counts, {"steady_run": 12, "steady_study": 1})
+    counts = job_counts("results/steady_lift/fine/x3fine/mode1.nc")
     check(counts, {"steady_run": 6})
-    counts = job_counts("results/steady_lift/fine/mode1.nc")  # default: no sequencing
+    counts = job_counts("results/steady_lift/default/fine/mode1.nc")  # default: no sequencing
     check(counts, {"steady_run": 1})
 
 
-def test_an_overlay_that_names_its_study_gets_its_own_table():
-    """steady_lift.study: config/steady_consistent.yaml's table is steady_lift_consistent.csv,
-    so it does not overwrite the default study's steady_lift.csv."""
-    args = ("--configfile", "config/steady_consistent.yaml")
-    assert job_counts("results/tables/steady_lift_consistent.csv", *args)["steady_lift"] == 1
-    proc = dry_run("results/tables/steady_lift.csv", *args)  # no rule writes it now
+def test_each_study_gets_its_own_runs_and_table():
+    """Studies are a wildcard: results/steady_lift/{study}/... and steady_lift_{study}.csv, so
+    studies never overwrite each other's files; the default target builds the default study."""
+    assert job_counts("results/tables/steady_lift_consistent.csv")["steady_study"] == 1
+    assert job_counts("results/tables/steady_lift_consistent.csv")["steady_run"] == 12
+    counts = job_counts("steady_lift")
+    check(counts, {"steady_study": 1, "steady_run": 12})  # default: 3 grids x 4 inputs
+    proc = dry_run("results/tables/steady_lift.csv")  # no rule writes it now
     assert proc.returncode != 0 and "steady_lift.csv" in proc.stdout + proc.stderr
 
 
-def test_thickness_trend_asks_for_the_studies_tables():
-    """Target thickness_trend reads the tables the consistent overlays' steady_lift writes; run
-    without them it stops before any compute, naming the first it lacks. (Study names no run
-    writes, so the test does not depend on what results/ holds.)"""
-    studies = "thickness_trend={studies: [consistent_t3, never_run_a, never_run_b]}"
+def test_thickness_trend_plans_every_run_of_its_studies_in_one_dag():
+    """Target thickness_trend builds the tables of its studies, and so every run of them, in one
+    DAG: the four consistent studies (3 + 4 + 4 + 5 grids, modes 1-3). A study that is not
+    defined stops the workflow at parse time, naming the key."""
+    counts = job_counts("thickness_trend")
+    check(counts, {"thickness_trend": 1, "steady_study": 4, "steady_run": 3 * (3 + 4 + 4 + 5)})
     proc = dry_run(
         "thickness_trend", "--config", "thickness_trend={studies: [never_run_a, never_run_b]}"
     )
     text = proc.stdout + proc.stderr
-    assert proc.returncode != 0 and "steady_lift_never_run_a.csv" in text
-    args = ("--configfile", "config/steady_consistent_t3.yaml", "--config", studies)
-    proc = dry_run("thickness_trend", *args)  # that overlay's steady_lift writes its table
-    text = proc.stdout + proc.stderr
-    assert "steady_lift_never_run_a.csv" in text and "steady_lift_consistent_t3.csv" not in text
+    assert proc.returncode != 0 and "never_run_a" in text and "thickness_trend.studies" in text
 
 
 @pytest.mark.parametrize(

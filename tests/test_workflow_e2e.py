@@ -1,4 +1,4 @@
-"""End-to-end run of the tiny campaign (config/test_tiny.yaml) with real DNS, about a minute.
+"""End-to-end run of the tiny campaign (tests/configs/tiny.yaml) with real DNS, about a minute.
 
 Checks that every output of the default target exists and opens, that the HTML report builds,
 that a second run has nothing to do, and that a config edit reruns only what it changes.
@@ -19,7 +19,7 @@ import pytest
 import xarray as xr
 
 ROOT = Path(__file__).resolve().parents[1]
-CONFIGS = [str(ROOT / "config" / "config.yaml"), str(ROOT / "config" / "test_tiny.yaml")]
+CONFIGS = [str(ROOT / "config" / "config.yaml"), str(ROOT / "tests" / "configs" / "tiny.yaml")]
 
 pytestmark = pytest.mark.workflow
 

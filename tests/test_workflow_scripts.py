@@ -94,12 +94,30 @@ def test_figure_script(tmp_path):
 
 
 def test_every_script_has_a_main(tmp_path):
-    for path in sorted((ROOT / "workflow" / "scripts").glob("*.py")):
+    for path in sorted((ROOT / "workflow" / "scripts").glob("[!_]*.py")):  # not the helper
         assert callable(getattr(script(path.stem), "main", None)), path.name
 
 
+def test_logged_captures_output_and_tracebacks(tmp_path):
+    from _common import logged
+
+    log = tmp_path / "sub" / "x.log"
+    with pytest.raises(RuntimeError):
+        with logged(log):
+            print("hello")
+            raise RuntimeError("boom")
+    text = log.read_text()
+    assert "hello" in text and "RuntimeError: boom" in text
+
+
+def test_dns_script_refuses_an_unknown_runner(tmp_path):
+    params = {"runner": "nonsense", "case": {}, "checkpoint": str(tmp_path / "c.npz")}
+    with pytest.raises(ValueError, match="nonsense"):
+        script("dns").main(mock(tmp_path, output=Files(str(tmp_path / "x.nc")), params=params))
+
+
 def test_cost_table_reads_benchmarks(tmp_path):
-    from flexwing.campaign import cost_table
+    from flexwing.results import cost_table
 
     run = fixture_run(fixture_model(), {"mode1": PULSE}, np.linspace(0, 1, 11))
     run.attrs.update(steps=100, wall_time_s=1.5, cell_steps_per_s=2e6)
@@ -114,16 +132,20 @@ def test_cost_table_reads_benchmarks(tmp_path):
 
 
 def test_dns_steady_script_starts_from_its_initial_input(tmp_path):
-    """Rule steady_run: without input `initial` from rest, with it (steady_lift.sequence) from
-    that file's flow, as recorded in the output."""
+    """Rule steady_run (script dns.py, runner steady): without input `initial` from rest, with
+    it (the study's sequence) from that file's flow, as recorded in the output."""
     import xarray as xr
     from test_steady import TINY_STEADY
 
     case = {**TINY_STEADY, "inputs": {"mode1": {"kind": "constant", "value": 0.01}}}
     first, second = tmp_path / "a.nc", tmp_path / "b.nc"
     for out, named in ((first, {}), (second, {"initial": str(first)})):
-        params = {"case": case, "checkpoint": str(tmp_path / "ck" / f"{out.stem}.npz")}
-        script("dns_steady").main(mock(tmp_path, output=Files(str(out)), params=params, **named))
+        params = {
+            "runner": "steady",
+            "case": case,
+            "checkpoint": str(tmp_path / "ck" / f"{out.stem}.npz"),
+        }
+        script("dns").main(mock(tmp_path, output=Files(str(out)), params=params, **named))
     with xr.open_dataset(first) as a, xr.open_dataset(second) as b:
         assert a.attrs["initial_state"] == "impulsive start"
         assert b.attrs["initial_state"] == "a.nc"

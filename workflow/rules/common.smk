@@ -1,29 +1,42 @@
-# Config validation, wildcard constraints and input functions (no rules here).
+# Config validation, paths, wildcard constraints and input functions (no rules here).
+# Every path of the workflow is defined in this file; the library (src/flexwing) knows none.
 
 import copy
+from pathlib import Path
 
-from snakemake.utils import validate
+from flexwing import cases, labels
+from flexwing.config import (
+    figure_inputs,
+    figure_mach,
+    input_labels,
+    mach_tags,
+    omega_tags,
+    omega_value,
+    prepare,
+)
 
-from flexwing import campaign
-
-campaign.normalize_overrides(config)
-validate(config, "../schemas/config.schema.yaml")
-for _warning in campaign.check_config(config):
+ROOT = Path(workflow.basedir)
+for _warning in prepare(
+    config, ROOT / "workflow/schemas/config.schema.yaml", ROOT / "config/studies"
+):
     logger.warning(f"flexwing config: {_warning}")
-campaign.validate_cases(config)
+cases.validate_cases(config)
 
 
 wildcard_constraints:
-    mach=campaign.TAG_PATTERN,
-    omega=campaign.TAG_PATTERN,
-    input=campaign.INPUT_PATTERN,
-    name=campaign.NAME_PATTERN,
-    grid=campaign.NAME_PATTERN,
+    mach=labels.TAG_PATTERN,
+    omega=labels.TAG_PATTERN,
+    input=labels.INPUT_PATTERN,
+    name=labels.NAME_PATTERN,
+    grid=labels.NAME_PATTERN,
+    study=labels.NAME_PATTERN,
 
 
 DNS = "results/dns/M{mach}"
 ROM = "results/rom/M{mach}"
 VAL = "results/validation/M{mach}"
+GRID = "results/grid_convergence/{grid}"
+STEADY = "results/steady_lift/{study}/{grid}/{input}.nc"
 LOGS = "results/logs"
 BENCH = "results/benchmarks"
 CKPT = "results/checkpoints"
@@ -31,12 +44,12 @@ FIG = "results/figures"
 TAB = "results/tables"
 CAPTION = "../report"
 
-MACHS = campaign.mach_tags(config)
-INPUTS = campaign.input_labels(config)
-OMEGAS = campaign.omega_tags(config)
-MANEUVERS = campaign.maneuver_names(config)
-FIG_MACH = campaign.figure_mach(config)
-FIG_INPUTS = campaign.figure_inputs(config)
+MACHS = mach_tags(config)
+INPUTS = input_labels(config)
+OMEGAS = omega_tags(config)
+MANEUVERS = cases.maneuver_names(config)
+FIG_MACH = figure_mach(config)
+FIG_INPUTS = figure_inputs(config)
 DNS_RESOURCES = config["resources"]
 
 
@@ -45,7 +58,7 @@ def figure_names():
     names = ["fig1_maneuver", "fig2_pulse_response", "fig3_bode"]
     if MANEUVERS:
         names.append("fig4_combined_maneuver")
-    if len([k for k in INPUTS if campaign.mode_number(k)]) >= 2:
+    if len([k for k in INPUTS if labels.mode_number(k)]) >= 2:
         names.append("pulse_vs_mode")
     if len(MACHS) >= 2:
         names.append("pulse_vs_mach")
@@ -65,21 +78,23 @@ def dns_case(kind):
 
     def case(wildcards):
         if kind == "baseflow":
-            return campaign.baseflow_case(config, wildcards.mach)
+            return cases.baseflow_case(config, wildcards.mach)
         if kind == "pulse":
-            return campaign.pulse_case(config, wildcards.mach, wildcards.input)
+            return cases.pulse_case(config, wildcards.mach, wildcards.input)
         if kind == "sine":
-            return campaign.sine_case(
+            return cases.sine_case(
                 config, wildcards.mach, wildcards.input, wildcards.omega
             )
         if kind == "maneuver":
-            return campaign.maneuver_case(config, wildcards.mach, wildcards.name)
+            return cases.maneuver_case(config, wildcards.mach, wildcards.name)
         if kind == "grid_baseflow":
-            return campaign.grid_baseflow_case(config, wildcards.grid)
+            return cases.grid_baseflow_case(config, wildcards.grid)
         if kind == "grid_pulse":
-            return campaign.grid_pulse_case(config, wildcards.grid)
+            return cases.grid_pulse_case(config, wildcards.grid)
         if kind == "steady":
-            return campaign.steady_case(config, wildcards.grid, wildcards.input)
+            return cases.steady_case(
+                config, wildcards.study, wildcards.grid, wildcards.input
+            )
         raise ValueError(kind)
 
     return case
@@ -103,17 +118,41 @@ def sysid_options(wildcards):
 
 
 def pulse_inputs(wildcards):
-    return {wildcards.input: campaign.pulse_maneuver(config)}
+    return {wildcards.input: cases.pulse_maneuver(config)}
 
 
 def maneuver_inputs(wildcards):
-    return campaign.maneuver_inputs(config, wildcards.name)
+    return cases.maneuver_inputs(config, wildcards.name)
 
 
 def steady_initial(wildcards):
-    """{"initial": the coarser grid's steady file} under steady_lift.sequence, else {}."""
-    path = campaign.steady_initial(config, wildcards.grid, wildcards.input)
-    return {"initial": path} if path else {}
+    """{"initial": the coarser grid's steady file} under the study's sequence, else {}."""
+    prev = cases.previous_grid(config, wildcards.study, wildcards.grid)
+    if prev is None:
+        return {}
+    return {
+        "initial": STEADY.format(
+            study=wildcards.study, grid=prev, input=wildcards.input
+        )
+    }
+
+
+def steady_threads(wildcards):
+    return cases.study_threads(config, wildcards.study)
+
+
+def steady_runs(study):
+    """Every run of one steady-lift study."""
+    return expand(
+        STEADY,
+        study=study,
+        grid=cases.study_grid_names(config, study),
+        input=cases.study_labels(config, study),
+    )
+
+
+def steady_table(study):
+    return f"{TAB}/steady_lift_{study}.csv"
 
 
 def summary_inputs(wildcards):

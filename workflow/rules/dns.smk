@@ -1,6 +1,8 @@
-# Step 1-2 and the validation runs: DNS of the base flow and of every forced input.
-# Each DNS rule writes progress (step, time, rate, ETA) to its log and its cost to a benchmark
-# file; checkpoints live outside the outputs, so `--rerun-incomplete` resumes a killed run.
+# Steps 1-2 and the validation runs: DNS of the base flow and of every forced input.
+# One rule definition (`baseflow`); the others are `use rule ... with:` variants of it. Each
+# DNS job writes progress (step, time, rate, ETA) to its log and its cost to a benchmark file;
+# checkpoints live outside the outputs, so `--rerun-incomplete` resumes a killed run. Threads
+# and memory can be overridden from a profile (`set-threads`, `set-resources`).
 
 
 rule baseflow:
@@ -17,13 +19,17 @@ rule baseflow:
         mem_mb=DNS_RESOURCES["dns_mem_mb"],
         runtime=DNS_RESOURCES["dns_runtime_min"],
     params:
+        runner="baseflow",
         case=dns_case("baseflow"),
         checkpoint=f"{CKPT}/M{{mach}}/baseflow.npz",
     script:
-        "../scripts/dns_baseflow.py"
+        "../scripts/dns.py"
 
 
-rule pulse:
+# forced runs, restarted from the base flow of their Mach number
+
+
+use rule baseflow as pulse with:
     input:
         baseflow=f"{DNS}/baseflow.nc",
     output:
@@ -32,128 +38,85 @@ rule pulse:
         f"{LOGS}/dns/M{{mach}}/pulse/{{input}}.log",
     benchmark:
         f"{BENCH}/dns/M{{mach}}/pulse/{{input}}.tsv"
-    conda:
-        "../../envs/flexwing.yaml"
     threads: DNS_RESOURCES["dns_threads"]
-    resources:
-        mem_mb=DNS_RESOURCES["dns_mem_mb"],
-        runtime=DNS_RESOURCES["dns_runtime_min"],
     params:
+        runner="forced",
         case=dns_case("pulse"),
         checkpoint=f"{CKPT}/M{{mach}}/pulse/{{input}}.npz",
-    script:
-        "../scripts/dns_forced.py"
 
 
-rule sine:
-    input:
-        baseflow=f"{DNS}/baseflow.nc",
+use rule pulse as sine with:
     output:
         f"{DNS}/sine/{{input}}_w{{omega}}.nc",
     log:
         f"{LOGS}/dns/M{{mach}}/sine/{{input}}_w{{omega}}.log",
     benchmark:
         f"{BENCH}/dns/M{{mach}}/sine/{{input}}_w{{omega}}.tsv"
-    conda:
-        "../../envs/flexwing.yaml"
-    threads: DNS_RESOURCES["dns_threads"]
-    resources:
-        mem_mb=DNS_RESOURCES["dns_mem_mb"],
-        runtime=DNS_RESOURCES["dns_runtime_min"],
     params:
+        runner="forced",
         case=dns_case("sine"),
         checkpoint=f"{CKPT}/M{{mach}}/sine/{{input}}_w{{omega}}.npz",
-    script:
-        "../scripts/dns_forced.py"
 
 
-rule maneuver:
-    input:
-        baseflow=f"{DNS}/baseflow.nc",
+use rule pulse as maneuver with:
     output:
         f"{DNS}/maneuver/{{name}}.nc",
     log:
         f"{LOGS}/dns/M{{mach}}/maneuver/{{name}}.log",
     benchmark:
         f"{BENCH}/dns/M{{mach}}/maneuver/{{name}}.tsv"
-    conda:
-        "../../envs/flexwing.yaml"
-    threads: DNS_RESOURCES["dns_threads"]
-    resources:
-        mem_mb=DNS_RESOURCES["dns_mem_mb"],
-        runtime=DNS_RESOURCES["dns_runtime_min"],
     params:
+        runner="forced",
         case=dns_case("maneuver"),
         checkpoint=f"{CKPT}/M{{mach}}/maneuver/{{name}}.npz",
-    script:
-        "../scripts/dns_forced.py"
 
 
 # Grid convergence (target `grid_convergence`, not in `all`): one input's pulse on several grids.
 
 
-rule grid_baseflow:
+use rule baseflow as grid_baseflow with:
     output:
-        "results/grid_convergence/{grid}/baseflow.nc",
+        f"{GRID}/baseflow.nc",
     log:
         f"{LOGS}/grid_convergence/{{grid}}/baseflow.log",
     benchmark:
         f"{BENCH}/grid_convergence/{{grid}}/baseflow.tsv"
-    conda:
-        "../../envs/flexwing.yaml"
-    threads: DNS_RESOURCES["baseflow_threads"]
-    resources:
-        mem_mb=DNS_RESOURCES["dns_mem_mb"],
-        runtime=DNS_RESOURCES["dns_runtime_min"],
     params:
+        runner="baseflow",
         case=dns_case("grid_baseflow"),
         checkpoint=f"{CKPT}/grid_convergence/{{grid}}/baseflow.npz",
-    script:
-        "../scripts/dns_baseflow.py"
 
 
-rule grid_pulse:
+use rule pulse as grid_pulse with:
     input:
-        baseflow="results/grid_convergence/{grid}/baseflow.nc",
+        baseflow=f"{GRID}/baseflow.nc",
     output:
-        "results/grid_convergence/{grid}/pulse.nc",
+        f"{GRID}/pulse.nc",
     log:
         f"{LOGS}/grid_convergence/{{grid}}/pulse.log",
     benchmark:
         f"{BENCH}/grid_convergence/{{grid}}/pulse.tsv"
-    conda:
-        "../../envs/flexwing.yaml"
-    threads: DNS_RESOURCES["dns_threads"]
-    resources:
-        mem_mb=DNS_RESOURCES["dns_mem_mb"],
-        runtime=DNS_RESOURCES["dns_runtime_min"],
     params:
+        runner="forced",
         case=dns_case("grid_pulse"),
         checkpoint=f"{CKPT}/grid_convergence/{{grid}}/pulse.npz",
-    script:
-        "../scripts/dns_forced.py"
 
 
-# Steady lift (target `steady_lift`, not in `all`; check 6): the plate held at one input.
+# Steady lift (targets `steady_lift`, `thickness_trend`; check 6): the plate held at one input
+# on one grid of a study, from rest or (study key `sequence`) from the coarser grid's flow.
 
 
-rule steady_run:
+use rule baseflow as steady_run with:
     input:
         unpack(steady_initial),
     output:
-        campaign.STEADY_RUN,
+        STEADY,
     log:
-        f"{LOGS}/steady_lift/{{grid}}/{{input}}.log",
+        f"{LOGS}/steady_lift/{{study}}/{{grid}}/{{input}}.log",
     benchmark:
-        f"{BENCH}/steady_lift/{{grid}}/{{input}}.tsv"
-    conda:
-        "../../envs/flexwing.yaml"
-    threads: DNS_RESOURCES["dns_threads"]
-    resources:
-        mem_mb=DNS_RESOURCES["dns_mem_mb"],
-        runtime=DNS_RESOURCES["dns_runtime_min"],
+        f"{BENCH}/steady_lift/{{study}}/{{grid}}/{{input}}.tsv"
+    threads: steady_threads
     params:
+        runner="steady",
         case=dns_case("steady"),
-        checkpoint=f"{CKPT}/steady_lift/{{grid}}/{{input}}.npz",
-    script:
-        "../scripts/dns_steady.py"
+        checkpoint=f"{CKPT}/steady_lift/{{study}}/{{grid}}/{{input}}.npz",

@@ -14,7 +14,7 @@ rule fig1_maneuver:
     conda:
         "../../envs/flexwing.yaml"
     params:
-        maneuver=campaign.figure1_maneuver(config),
+        maneuver=cases.figure1_maneuver(config),
         dpi=config["figures"]["dpi"],
     script:
         "../scripts/fig1_maneuver.py"
@@ -89,7 +89,7 @@ rule pulse_vs_mode:
         pulses=expand(
             f"{VAL}/pulse_{{input}}.nc",
             mach=FIG_MACH,
-            input=[k for k in INPUTS if campaign.mode_number(k)],
+            input=[k for k in INPUTS if labels.mode_number(k)],
         ),
     output:
         png=report(

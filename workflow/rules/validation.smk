@@ -28,7 +28,7 @@ rule bode:
     conda:
         "../../envs/flexwing.yaml"
     params:
-        omegas=[campaign.omega_value(config, w) for w in OMEGAS],
+        omegas=[omega_value(config, w) for w in OMEGAS],
         fit_periods=config["sine"]["fit_periods"],
     script:
         "../scripts/bode.py"
@@ -93,10 +93,7 @@ rule campaign_cost:
 
 rule grid_convergence:
     input:
-        pulses=expand(
-            "results/grid_convergence/{grid}/pulse.nc",
-            grid=campaign.grid_names(config),
-        ),
+        pulses=expand(f"{GRID}/pulse.nc", grid=cases.grid_names(config)),
     output:
         table=report(
             f"{TAB}/grid_convergence.csv",
@@ -114,41 +111,43 @@ rule grid_convergence:
     conda:
         "../../envs/flexwing.yaml"
     params:
-        grids=campaign.grid_names(config),
+        grids=cases.grid_names(config),
         fast_window=config["figures"]["fast_window"],
         dpi=config["figures"]["dpi"],
     script:
         "../scripts/grid_convergence.py"
 
 
-STEADY_STUDY = campaign.steady_study_name(config)  # stem of the steady table and figure
+# Steady lift (check 6): one table and figure per study; `steady_lift` builds the studies of
+# steady_lift.studies, `thickness_trend` those of thickness_trend.studies, in one DAG.
 
 
 rule steady_lift:
     input:
-        runs=expand(
-            campaign.STEADY_RUN,
-            grid=campaign.steady_grid_names(config),
-            input=campaign.steady_labels(config),
-        ),
+        expand(f"{TAB}/steady_lift_{{study}}.csv", study=config["steady_lift"]["studies"]),
+
+
+rule steady_study:
+    input:
+        runs=lambda wildcards: steady_runs(wildcards.study),
     output:
         table=report(
-            f"{TAB}/{STEADY_STUDY}.csv",
+            f"{TAB}/steady_lift_{{study}}.csv",
             caption=f"{CAPTION}/steady_lift.rst",
             category="Grid convergence",
         ),
         png=report(
-            f"{FIG}/{STEADY_STUDY}.png",
+            f"{FIG}/steady_lift_{{study}}.png",
             caption=f"{CAPTION}/steady_lift.rst",
             category="Grid convergence",
         ),
-        pdf=f"{FIG}/{STEADY_STUDY}.pdf",
+        pdf=f"{FIG}/steady_lift_{{study}}.pdf",
     log:
-        f"{LOGS}/tables/{STEADY_STUDY}.log",
+        f"{LOGS}/tables/steady_lift_{{study}}.log",
     conda:
         "../../envs/flexwing.yaml"
     params:
-        grids=campaign.steady_grid_names(config),
+        grids=lambda wildcards: cases.study_grid_names(config, wildcards.study),
         dpi=config["figures"]["dpi"],
     script:
         "../scripts/steady_lift.py"
@@ -156,7 +155,7 @@ rule steady_lift:
 
 rule thickness_trend:
     input:
-        tables=campaign.thickness_trend_tables(config),
+        tables=[steady_table(s) for s in config["thickness_trend"]["studies"]],
     output:
         table=report(
             f"{TAB}/thickness_trend.csv",
@@ -174,7 +173,7 @@ rule thickness_trend:
     conda:
         "../../envs/flexwing.yaml"
     params:
-        target=campaign.thickness_trend_target(config),
+        target=cases.thickness_trend_target(config),
         dpi=config["figures"]["dpi"],
     script:
         "../scripts/thickness_trend.py"

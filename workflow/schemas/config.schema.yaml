@@ -13,7 +13,7 @@ $defs:
     pattern: "^[A-Za-z][A-Za-z0-9_-]{0,63}$"
   input_label:
     type: string
-    pattern: "^(mode[1-9][0-9]{0,2}|pitch|plunge)$"
+    pattern: "^(mode[1-9][0-9]*|pitch|plunge)$"
   positive:
     type: number
     exclusiveMinimum: 0
@@ -40,6 +40,59 @@ $defs:
         description: >
           nodes exactly on the plate's leading and trailing edges, so that every grid of a
           convergence study sees the edges at the same sub-cell position (flexwing.dns.grid)
+
+  study:
+    description: >
+      One steady-lift study: its runs are results/steady_lift/{study}/{grid}/{input}.nc
+    type: object
+    additionalProperties: false
+    required: [inputs]
+    properties:
+      description: {type: string, description: "what the study is for (free text)"}
+      thickness:
+        description: >-
+          plate thickness of the study's runs, in chords (absent: body.thickness); the other
+          body keys are the campaign's
+        type: number
+        exclusiveMinimum: 0
+        maximum: 0.2
+      baseflow:
+        description: >-
+          base-flow options of the study's marches, over the campaign's `baseflow` block
+        type: object
+        propertyNames: {enum: [residual_tol, t_max, check_every, local_time_step]}
+      mach: {type: number, minimum: 0.05, maximum: 0.5, default: 0.2}
+      inputs:
+        description: >-
+          held inputs: pitch in radians, modeK in chords (small enough for the lift to be
+          linear in it); null drops an input (e.g. from an overlay of a shipped study)
+        type: object
+        minProperties: 1
+        propertyNames: {type: string, pattern: "^(mode[1-9][0-9]*|pitch)$"}
+        additionalProperties:
+          oneOf:
+            - {type: number, not: {const: 0}}
+            - {type: "null"}
+      sequence:
+        type: boolean
+        default: false
+        description: >
+          grid sequencing: each grid's run starts from the converged flow of the grid listed
+          before it (list the grids coarsest first); the runs of one input then go in series
+      grids:
+        description: "grids of the study, coarsest first (null: those of grid_convergence)"
+        oneOf:
+          - type: "null"
+          - type: object
+            minProperties: 3
+            propertyNames: {$ref: "#/$defs/name"}
+            additionalProperties: {$ref: "#/$defs/grid"}
+        default: null
+      threads:
+        description: threads of each run (null - resources.dns_threads)
+        type: [integer, "null"]
+        minimum: 1
+        default: null
 
 properties:
   modes:
@@ -69,41 +122,18 @@ properties:
     default: 100.0
 
   gas:
-    type: object
-    additionalProperties: false
+    description: >-
+      the gas (ideal, constant viscosity); keys, defaults and limits are those of the DNS case
+      block `flow` (flexwing.dns.case.GAS_PROPERTIES)
+    $ref: "urn:flexwing:case#/$defs/gas"
     default: {}
-    properties:
-      prandtl: {$ref: "#/$defs/positive", default: 0.72}
-      gamma: {type: number, exclusiveMinimum: 1, maximum: 2, default: 1.4}
 
   body:
-    type: object
-    additionalProperties: false
+    description: >-
+      the plate and its BDIM representation; keys, defaults and limits are those of the DNS
+      case block `body` (flexwing.dns.case.BODY_SCHEMA)
+    $ref: "urn:flexwing:case#/$defs/body"
     default: {}
-    properties:
-      thickness:
-        description: plate thickness in chords (paper 0.009)
-        type: number
-        exclusiveMinimum: 0
-        maximum: 0.2
-        default: 0.009
-      kernel_width:
-        description: BDIM kernel half-width in cells
-        $ref: "#/$defs/positive"
-        default: 2.0
-      bdim_order:
-        description: >-
-          BDIM order: 0 blends u <- mu0 u + (1 - mu0) u_b; 1 adds the first-moment term
-          mu1 d(u - u_b)/dn of Weymouth & Yue (2011)
-        type: integer
-        enum: [0, 1]
-        default: 1
-      pitch_axis:
-        description: pivot of the rigid pitch input, in chords from the leading edge
-        type: number
-        minimum: -1
-        maximum: 2
-        default: 0.25
 
   grid:
     $ref: "#/$defs/grid"
@@ -343,59 +373,39 @@ properties:
 
   steady_lift:
     description: >
-      Target `steady_lift` (not part of `all`; validation check 6): the plate held at each input
-      (pitch in radians, modeK in units of chord) until steady, on three or more grids; lift from
-      the momentum balance on control volumes, with order, Richardson extrapolation and GCI.
+      Target `steady_lift` (not part of `all`; validation check 6): builds the steady-lift
+      studies named here (each defined in `studies`, read from config/studies/{name}.yaml):
+      results/tables/steady_lift_{study}.csv and results/figures/steady_lift_{study}.png/.pdf.
     type: object
     additionalProperties: false
     default: {}
     properties:
-      mach: {type: number, minimum: 0.05, maximum: 0.5, default: 0.2}
-      inputs:
-        type: object
-        minProperties: 1
-        propertyNames: {type: string, pattern: "^(mode[1-9][0-9]{0,2}|pitch)$"}
-        additionalProperties:
-          description: >
-            held value (small enough for the lift to be linear in it); null drops an input
-            inherited from config.yaml (overlays such as config/steady_fine.yaml)
-          oneOf:
-            - {type: number, not: {const: 0}}
-            - {type: "null"}
-        default: {pitch: 0.0174533, mode1: 0.0017453, mode2: 0.0017453, mode3: 0.0017453}
-      sequence:
-        type: boolean
-        default: false
-        description: >
-          grid sequencing: each grid's run starts from the converged flow of the grid listed
-          before it (list the grids coarsest first); the runs of one input then go in series
-      study:
-        oneOf:
-          - $ref: "#/$defs/name"
-          - type: "null"
-        default: null
-        description: >
-          name of the study (overlays): its table and figure are
-          results/tables/steady_lift_{study}.csv and results/figures/steady_lift_{study}.png/.pdf,
-          so studies on other grids do not overwrite each other's (null: steady_lift.csv and
-          steady_lift.png). The runs stay in results/steady_lift/{grid}/{input}.nc.
-      grids:
-        description: "grids of the study (null: those of grid_convergence)"
-        oneOf:
-          - type: "null"
-          - type: object
-            minProperties: 3
-            propertyNames: {$ref: "#/$defs/name"}
-            additionalProperties: {$ref: "#/$defs/grid"}
-        default: null
+      studies:
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items: {$ref: "#/$defs/name"}
+        default: [default]
+
+  studies:
+    description: >
+      Steady-lift studies by name (validation check 6): the plate held at each input until
+      steady on three or more grids; lift from the momentum balance on control volumes, with
+      order, Richardson extrapolation and GCI. The workflow reads every config/studies/*.yaml
+      into this block (the file stem is the study's name); a study given here in a config
+      file or with --config is merged on top of the file of the same name.
+    type: object
+    default: {}
+    propertyNames: {$ref: "#/$defs/name"}
+    additionalProperties: {$ref: "#/$defs/study"}
+
   thickness_trend:
     description: >
       Target `thickness_trend` (not part of `all`; validation check 6 for the plate's own
       thickness): the grid-converged camber lift (column mixed_extrapolated) of steady studies at
       several fixed plate thicknesses, fitted by laws in t, t + t^2, sqrt(t) and sqrt(t) + t and
       taken to `target`, each with the holdout of the thinnest study. The studies' tables
-      (results/tables/steady_lift_{study}.csv) come from `snakemake steady_lift` with their
-      overlays (config/steady_consistent*.yaml).
+      (results/tables/steady_lift_{study}.csv) are built in the same DAG.
     type: object
     additionalProperties: false
     default: {}

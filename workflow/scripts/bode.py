@@ -1,8 +1,9 @@
 """Rule `bode`: lift vs prescribed acceleration from the sine DNS against the model."""
 
 import xarray as xr
+from _common import logged
 
-from flexwing.campaign import logged
+from flexwing.ncio import write_netcdf_atomic
 
 
 def main(snakemake):
@@ -24,7 +25,7 @@ def main(snakemake):
                 f"{float(b.rom_magnitude):.4g} ({float(b.magnitude_rel_error):+.2%}); phase "
                 f"error {float(b.phase_error):+.2f} deg; fit residual {float(b.fit_residual):.2e}"
             )
-        bode.to_netcdf(snakemake.output[0])
+        write_netcdf_atomic(bode, snakemake.output[0])
 
 
 if __name__ == "__main__":

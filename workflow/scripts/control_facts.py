@@ -1,8 +1,10 @@
 """Rule `control_facts`: poles, zeros (RHP flagged), gains and delay of one model."""
 
 import yaml
+from _common import logged
 
-from flexwing.campaign import logged, plain
+from flexwing.ncio import atomic_path
+from flexwing.results import plain
 
 
 def main(snakemake):
@@ -10,7 +12,7 @@ def main(snakemake):
 
     with logged(snakemake.log[0]):
         facts = plain(control.control_facts(rom.load_model(snakemake.input.model)))
-        with open(snakemake.output[0], "w") as fh:
+        with atomic_path(snakemake.output[0]) as tmp, open(tmp, "w") as fh:
             yaml.safe_dump(facts, fh, sort_keys=False)
         print(yaml.safe_dump(facts, sort_keys=False))
 

@@ -1,6 +1,6 @@
 """Rule `fig1_maneuver`: the ramp-up/hold/ramp-down maneuver of eq. 6 and its corners."""
 
-from flexwing.campaign import logged
+from _common import logged
 
 
 def main(snakemake):

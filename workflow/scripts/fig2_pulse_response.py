@@ -1,6 +1,8 @@
 """Rule `fig2_pulse_response`: pulse responses on a fast and a slow time scale (paper fig. 2)."""
 
-from flexwing.campaign import logged, open_all
+from _common import logged
+
+from flexwing.results import open_all
 
 
 def main(snakemake):

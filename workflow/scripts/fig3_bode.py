@@ -1,6 +1,8 @@
 """Rule `fig3_bode`: frequency response of the models with the sine-DNS points (paper fig. 3)."""
 
-from flexwing.campaign import logged, open_all
+from _common import logged
+
+from flexwing.results import open_all
 
 
 def main(snakemake):

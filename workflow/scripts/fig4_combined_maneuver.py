@@ -1,6 +1,8 @@
 """Rule `fig4_combined_maneuver`: wing shapes and lift, DNS vs model (paper fig. 4)."""
 
-from flexwing.campaign import logged, open_all
+from _common import logged
+
+from flexwing.results import open_all
 
 
 def main(snakemake):

@@ -1,8 +1,9 @@
 """Rule `grid_convergence`: the mode-1 pulse on several grids; order, Richardson, GCI."""
 
 import xarray as xr
+from _common import logged
 
-from flexwing.campaign import logged
+from flexwing.ncio import write_csv_atomic
 
 
 def main(snakemake):
@@ -14,7 +15,7 @@ def main(snakemake):
             with xr.open_dataset(path) as ds:
                 runs[name] = ds.load()
         table = validation.grid_convergence_table(runs, snakemake.params.fast_window)
-        table.to_csv(snakemake.output.table, index=False)
+        write_csv_atomic(table, snakemake.output.table)
         print(table.to_string())
         fig = plots.grid_convergence_figure(runs, table)
         plots.save_figure(fig, snakemake.output.png, snakemake.output.pdf, dpi=snakemake.params.dpi)

@@ -1,8 +1,7 @@
 """Rule `identify`: ERA on one pulse response -> the model of eq. 5 for that input."""
 
 import xarray as xr
-
-from flexwing.campaign import logged
+from _common import logged
 
 
 def main(snakemake):

@@ -1,8 +1,9 @@
 """Rule `pulse_check`: the identified model driven by its own pulse, against the DNS."""
 
 import xarray as xr
+from _common import logged
 
-from flexwing.campaign import logged
+from flexwing.ncio import write_netcdf_atomic
 
 
 def main(snakemake):
@@ -14,7 +15,7 @@ def main(snakemake):
         model = rom.load_model(snakemake.input.model)
         comparison = validation.lift_comparison(ds, model, dict(snakemake.params.inputs))
         print(f"pulse reproduction error {comparison.attrs['error']:.3e}")
-        comparison.to_netcdf(snakemake.output[0])
+        write_netcdf_atomic(comparison, snakemake.output[0])
 
 
 if __name__ == "__main__":

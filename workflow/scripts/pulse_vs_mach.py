@@ -1,6 +1,8 @@
 """Rule `pulse_vs_mach`: one input's pulse response at every configured Mach number."""
 
-from flexwing.campaign import logged, open_all
+from _common import logged
+
+from flexwing.results import open_all
 
 
 def main(snakemake):

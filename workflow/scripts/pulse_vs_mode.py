@@ -1,6 +1,8 @@
 """Rule `pulse_vs_mode`: magnitude of the lift pulse response against the mode number."""
 
-from flexwing.campaign import logged, open_all
+from _common import logged
+
+from flexwing.results import open_all
 
 
 def main(snakemake):

@@ -1,6 +1,6 @@
 """Rule `rom`: superpose the per-input models of one Mach number into one model."""
 
-from flexwing.campaign import logged
+from _common import logged
 
 
 def main(snakemake):

@@ -1,6 +1,9 @@
 """Rule `rom_summary`: results/tables/rom_summary.csv, one row per (Mach, input)."""
 
-from flexwing.campaign import logged, summary_rows
+from _common import logged
+
+from flexwing.ncio import write_csv_atomic
+from flexwing.results import summary_rows
 
 
 def main(snakemake):
@@ -18,7 +21,7 @@ def main(snakemake):
             maneuver=snakemake.input.maneuver,
         )
         table = summary_table(rows, dict(snakemake.params.thresholds))
-        table.to_csv(snakemake.output[0], index=False)
+        write_csv_atomic(table, snakemake.output[0])
         print(table.T.to_string())
 
 

@@ -1,10 +1,11 @@
-"""Rule `steady_lift`: steady C_L per unit input on each grid; order, Richardson, GCI (check 6)."""
+"""Rule `steady_study`: steady C_L per unit input on each grid; order, Richardson, GCI (check 6)."""
 
 from pathlib import Path
 
 import xarray as xr
+from _common import logged
 
-from flexwing.campaign import logged
+from flexwing.ncio import write_csv_atomic
 
 
 def main(snakemake):
@@ -13,11 +14,11 @@ def main(snakemake):
     with logged(snakemake.log[0]):
         grids = list(snakemake.params.grids)
         runs = {g: [] for g in grids}
-        for path in snakemake.input.runs:  # results/steady_lift/{grid}/{input}.nc
+        for path in snakemake.input.runs:  # results/steady_lift/{study}/{grid}/{input}.nc
             with xr.open_dataset(path) as ds:
                 runs[Path(path).parent.name].append(ds.load())
         table = steady.steady_table(runs)
-        table.to_csv(snakemake.output.table, index=False)
+        write_csv_atomic(table, snakemake.output.table)
         print(table.to_string())
         fig = plots.steady_lift_figure(table, grids)
         plots.save_figure(fig, snakemake.output.png, snakemake.output.pdf, dpi=snakemake.params.dpi)

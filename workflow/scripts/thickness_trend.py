@@ -2,8 +2,9 @@
 plate's own thickness by several laws, each with a holdout (check 6)."""
 
 import pandas as pd
+from _common import logged
 
-from flexwing.campaign import logged
+from flexwing.ncio import write_csv_atomic
 
 
 def main(snakemake):
@@ -12,7 +13,7 @@ def main(snakemake):
     with logged(snakemake.log[0]):
         tables = [pd.read_csv(path) for path in snakemake.input.tables]
         table = steady.thickness_trend_table(tables, snakemake.params.target)
-        table.to_csv(snakemake.output.table, index=False)
+        write_csv_atomic(table, snakemake.output.table)
         print(table.to_string())
         fig = plots.thickness_trend_figure(table)
         plots.save_figure(fig, snakemake.output.png, snakemake.output.pdf, dpi=snakemake.params.dpi)

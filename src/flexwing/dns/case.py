@@ -26,17 +26,80 @@ import hashlib
 import json
 from pathlib import Path
 
-import jsonschema
 import numpy as np
 import yaml
 
+from ..labels import INPUT_PATTERN
 from ..maneuvers import maneuver_from_dict
+from ..schema import first_error, iter_errors, register
+from .gas import Gas
+from .setup import build_grid
+from .solver import CFL_LIMIT, FOURIER_LIMIT
 
 _NUM = {"type": "number"}
 _POS = {"type": "number", "exclusiveMinimum": 0}
 _INT = {"type": "integer"}
 
+#: the gas: one definition of its defaults and limits (the campaign schema's `gas` block too)
+GAS_PROPERTIES = {
+    "prandtl": {**_POS, "default": 0.72, "description": "Prandtl number"},
+    "gamma": {
+        "type": "number",
+        "exclusiveMinimum": 1.0,
+        "maximum": 5.0 / 3.0,
+        "default": 1.4,
+        "description": "ratio of specific heats (ideal gas; at most 5/3, a monatomic gas)",
+    },
+}
+
+#: the plate: one definition of its defaults and limits (the campaign schema's `body` block too)
+BODY_SCHEMA = {
+    "type": "object",
+    "additionalProperties": False,
+    "properties": {
+        "thickness": {
+            "type": "number",
+            "exclusiveMinimum": 0,
+            "maximum": 0.2,
+            "default": 0.009,
+            "description": "plate thickness in chords (paper 0.009)",
+        },
+        "kernel_width": {
+            "type": "number",
+            "minimum": 0.5,
+            "maximum": 4.0,
+            "default": 2.0,
+            "description": "BDIM kernel half-width in cells of dx_min",
+        },
+        "bdim_order": {
+            "type": "integer",
+            "enum": [0, 1],
+            "default": 1,
+            "description": "BDIM order: 0 blends u <- mu0 u + (1 - mu0) u_b; 1 adds the "
+            "first-moment term mu1 d(u - u_b)/dn of Weymouth & Yue (2011)",
+        },
+        "pitch_axis": {
+            "type": "number",
+            "minimum": -1.0,
+            "maximum": 2.0,
+            "default": 0.25,
+            "description": "pivot of the rigid pitch input, in chords from the leading edge",
+        },
+    },
+    "default": {},
+}
+
 CASE_SCHEMA = {
+    "$id": "urn:flexwing:case",
+    "$defs": {
+        "gas": {
+            "type": "object",
+            "additionalProperties": False,
+            "properties": GAS_PROPERTIES,
+            "default": {},
+        },
+        "body": BODY_SCHEMA,
+    },
     "type": "object",
     "additionalProperties": False,
     "properties": {
@@ -46,13 +109,7 @@ CASE_SCHEMA = {
             "properties": {
                 "reynolds": {**_POS, "default": 100.0},
                 "mach": {"type": "number", "minimum": 0.05, "maximum": 0.5, "default": 0.2},
-                "prandtl": {**_POS, "default": 0.72},
-                "gamma": {
-                    "type": "number",
-                    "exclusiveMinimum": 1.0,
-                    "maximum": 5.0 / 3.0,
-                    "default": 1.4,
-                },
+                **GAS_PROPERTIES,
             },
             "default": {},
         },
@@ -71,25 +128,10 @@ CASE_SCHEMA = {
             },
             "default": {},
         },
-        "body": {
-            "type": "object",
-            "additionalProperties": False,
-            "properties": {
-                "thickness": {
-                    "type": "number",
-                    "exclusiveMinimum": 0,
-                    "maximum": 0.2,
-                    "default": 0.009,
-                },
-                "kernel_width": {"type": "number", "minimum": 0.5, "maximum": 4.0, "default": 2.0},
-                "bdim_order": {"type": "integer", "enum": [0, 1], "default": 1},
-                "pitch_axis": {"type": "number", "minimum": -1.0, "maximum": 2.0, "default": 0.25},
-            },
-            "default": {},
-        },
+        "body": BODY_SCHEMA,
         "inputs": {
             "type": "object",
-            "propertyNames": {"pattern": "^(mode[1-9][0-9]*|pitch|plunge)$"},
+            "propertyNames": {"pattern": f"^({INPUT_PATTERN})$"},
             "additionalProperties": {"type": "object"},
             "default": {},
         },
@@ -159,17 +201,11 @@ CASE_SCHEMA = {
 }
 
 
+register(CASE_SCHEMA)
+
+
 class CaseError(ValueError):
     """A case file that cannot run; the message names the key."""
-
-
-def _fill_defaults(schema: dict, data: dict) -> dict:
-    for key, sub in schema.get("properties", {}).items():
-        if key not in data and "default" in sub:
-            data[key] = copy.deepcopy(sub["default"])
-        if isinstance(data.get(key), dict) and sub.get("type") == "object":
-            _fill_defaults(sub, data[key])
-    return data
 
 
 def _key(path) -> str:
@@ -180,11 +216,9 @@ def validate_case(case: dict) -> dict:
     """Return a validated copy of `case` with defaults filled; raise CaseError naming the key."""
     if not isinstance(case, dict):
         raise CaseError("a case must be a mapping of sections (flow, grid, body, inputs, time...)")
-    data = _fill_defaults(CASE_SCHEMA, copy.deepcopy(case))
-    validator = jsonschema.Draft202012Validator(CASE_SCHEMA)
-    errors = sorted(validator.iter_errors(data), key=lambda e: list(e.absolute_path))
-    if errors:
-        e = errors[0]
+    data = copy.deepcopy(case)
+    e = first_error(iter_errors(data, CASE_SCHEMA))
+    if e is not None:
         path = list(e.absolute_path)
         if e.validator == "additionalProperties":
             extra = sorted(set(e.instance) - set(e.schema.get("properties", {})))
@@ -242,9 +276,6 @@ def output_times(case: dict) -> np.ndarray:
 def stability_rates(case: dict, grid=None) -> tuple[float, float]:
     """(acoustic, viscous) rates of the free stream on the case's grid: the stable time step is
     min(CFL / acoustic, Fourier / viscous) (see `solver`)."""
-    from .gas import Gas
-    from .setup import build_grid
-
     grid = grid if grid is not None else build_grid(case)
     f = case["flow"]
     gas = Gas(f["reynolds"], f["mach"], f["prandtl"], f["gamma"])
@@ -255,8 +286,6 @@ def stability_rates(case: dict, grid=None) -> tuple[float, float]:
 
 def stability_limit(case: dict, grid=None) -> float:
     """Largest stable time step of the free stream on the case's grid (acoustic and viscous)."""
-    from .solver import CFL_LIMIT, FOURIER_LIMIT
-
     ra, rv = stability_rates(case, grid)
     return min(CFL_LIMIT / ra, FOURIER_LIMIT / rv)
 

@@ -16,13 +16,10 @@ plain arrays, read with allow_pickle=False.
 
 from __future__ import annotations
 
-import os
-import tempfile
-from pathlib import Path
-
 import numpy as np
 import xarray as xr
 
+from ..ncio import save_npz_atomic
 from ..provenance import provenance_attrs
 from .gas import conserved_numpy
 
@@ -32,36 +29,8 @@ INPUT_UNITS = {
 }
 
 
-def _atomic_target(path: Path):
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    os.close(fd)
-    return Path(tmp)
-
-
-def write_netcdf_atomic(ds: xr.Dataset, path) -> Path:
-    path = Path(path)
-    tmp = _atomic_target(path)
-    try:
-        ds.to_netcdf(tmp, engine="netcdf4")
-        os.replace(tmp, path)
-    finally:
-        if tmp.exists():
-            tmp.unlink()
-    return path
-
-
 def save_checkpoint(path, **arrays) -> None:
-    path = Path(path)
-    tmp = _atomic_target(path)
-    try:
-        with open(tmp, "wb") as fh:
-            np.savez(fh, **arrays)
-        os.replace(tmp, path)
-    finally:
-        if tmp.exists():
-            tmp.unlink()
+    save_npz_atomic(path, **arrays)
 
 
 def load_checkpoint(path) -> dict:

@@ -24,6 +24,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..ncio import write_netcdf_atomic
 from .case import CaseError, case_hash, case_yaml, output_times, validate_case
 from .forces import CV_BOXES
 from .initial import state_from_file
@@ -33,7 +34,6 @@ from .io import (
     read_baseflow,
     run_dataset,
     save_checkpoint,
-    write_netcdf_atomic,
 )
 from .setup import build_solver
 

@@ -1,0 +1,371 @@
+"""DNS cases from the campaign config: one case dict per job (for :mod:`flexwing.dns.case`).
+
+The Snakemake workflow fans out one job per base flow (Mach), pulse (input, Mach), sine
+(input, Mach, frequency), maneuver (name, Mach), grid-convergence run (grid) and steady run
+(study, grid, input); the functions here turn the validated config (:mod:`flexwing.config`)
+into the case of each. File paths are the workflow's (``workflow/rules/common.smk``); wildcards
+are turned back into the config's numbers by looking their tag up (``config.mach_value``),
+never by parsing floats.
+"""
+
+from __future__ import annotations
+
+import copy
+import math
+from collections.abc import Mapping
+
+from .config import (
+    ConfigError,
+    input_labels,
+    mach_tags,
+    mach_value,
+    merge,
+    omega_tags,
+    omega_value,
+)
+from .dns.case import CaseError, validate_case
+
+__all__ = [
+    "pulse_maneuver",
+    "sine_maneuver",
+    "sine_t_end",
+    "maneuver_names",
+    "maneuver_inputs",
+    "figure1_maneuver",
+    "baseflow_case",
+    "pulse_case",
+    "sine_case",
+    "maneuver_case",
+    "grid_names",
+    "grid_baseflow_case",
+    "grid_pulse_case",
+    "study_names",
+    "study_grid_names",
+    "study_labels",
+    "study_threads",
+    "previous_grid",
+    "steady_case",
+    "thickness_trend_target",
+    "all_cases",
+    "validate_cases",
+    "job_counts",
+]
+
+
+# --------------------------------------------------------------------------------------------
+# maneuvers (dicts for flexwing.maneuvers.maneuver_from_dict)
+
+
+def pulse_maneuver(config: Mapping) -> dict:
+    """The identification pulse: the linear ramp of eq. 7 (same for every input)."""
+    p = config["pulse"]
+    return {"kind": "linear_ramp", "w_max": p["w_max"], "a": p["a"], "t1": p["t1"], "t2": p["t2"]}
+
+
+def sine_maneuver(config: Mapping, omega: str | float) -> dict:
+    """W(t) = amplitude sin(omega t), started smoothly over ``ramp_periods`` periods."""
+    s = config["sine"]
+    w = omega_value(config, omega)
+    return {
+        "kind": "sinusoid",
+        "amplitude": s["amplitude"],
+        "omega": w,
+        "ramp_periods": s["ramp_periods"],
+    }
+
+
+def sine_t_end(config: Mapping, omega: str | float) -> float:
+    """settle_time plus fit_periods whole periods after it, rounded up to an output step."""
+    s = config["sine"]
+    w = omega_value(config, omega)
+    period = 2 * math.pi / w
+    n_settle = math.ceil(max(s["settle_time"], s["ramp_periods"] * period) / period)
+    t = (n_settle + s["fit_periods"]) * period
+    return math.ceil(t / s["dt_output"] - 1e-9) * s["dt_output"]
+
+
+def _ramp_hold(man: Mapping, spec: Mapping) -> dict:
+    t1, t2, t3, t4 = spec.get("corners", man["corners"])
+    return {
+        "kind": "ramp_hold",
+        "w_max": spec["w_max"],
+        "a": spec.get("a", man["a"]),
+        "t1": t1,
+        "t2": t2,
+        "t3": t3,
+        "t4": t4,
+    }
+
+
+def figure1_maneuver(config: Mapping) -> dict:
+    """The ramp-up/hold/ramp-down drawn in fig. 1: the first input of the first maneuver.
+
+    Returns the maneuver dict with its input ``label`` added.
+    """
+    for man in config["maneuvers"].values():
+        for label, spec in man["inputs"].items():
+            return {"label": label, **_ramp_hold(man, spec)}
+    canonical = {"a": 11.0, "corners": [1.0, 3.0, 4.0, 6.0]}  # Eldredge, Wang & Ol (2009)
+    return {"label": "mode1", **_ramp_hold(canonical, {"w_max": 1.0})}
+
+
+def maneuver_names(config: Mapping) -> list[str]:
+    """Maneuvers that keep at least one identified input."""
+    return [n for n in config["maneuvers"] if maneuver_inputs(config, n)]
+
+
+def maneuver_inputs(config: Mapping, name: str) -> dict[str, dict]:
+    """label -> ramp_hold maneuver dict of a combined maneuver, restricted to identified inputs."""
+    man = config["maneuvers"][name]
+    labels = input_labels(config)
+    return {
+        label: _ramp_hold(man, spec) for label, spec in man["inputs"].items() if label in labels
+    }
+
+
+# --------------------------------------------------------------------------------------------
+# DNS cases
+
+
+def _given(block: Mapping, keys) -> dict:
+    """The keys of a config block that are set (others take the solver's defaults)."""
+    return {k: copy.deepcopy(block[k]) for k in keys if block.get(k) is not None}
+
+
+def _base(config: Mapping, mach: float, grid: Mapping | None = None) -> dict:
+    """Sections shared by the base flow and the forced runs restarted from it."""
+    solver = config["solver"]
+    return {
+        "flow": {
+            "reynolds": float(config["reynolds"]),
+            "mach": float(mach),
+            "prandtl": float(config["gas"]["prandtl"]),
+            "gamma": float(config["gas"]["gamma"]),
+        },
+        "grid": copy.deepcopy(dict(config["grid"] if grid is None else grid)),
+        "body": copy.deepcopy(dict(config["body"])),
+        "numerics": _given(solver, ("filter_sigma", "sponge_width", "sponge_strength")),
+        "run": {
+            **_given(solver, ("checkpoint_minutes", "progress_seconds")),
+            "snapshot_times": [],
+        },
+    }
+
+
+def _time(config: Mapping, t_end: float, dt_output: float) -> dict:
+    return {
+        "t_end": float(t_end),
+        "dt_output": float(dt_output),
+        **_given(config["solver"], ("cfl", "fourier")),
+    }
+
+
+def _forced(config, mach, inputs, t_end, dt_output, grid=None, fine=None) -> dict:
+    case = _base(config, mach, grid)
+    case["inputs"] = inputs
+    case["time"] = _time(config, t_end, dt_output)
+    if fine is not None:
+        case["time"]["dt_output_fine"], case["time"]["t_fine"] = map(float, fine)
+    return case
+
+
+def baseflow_case(config: Mapping, mach: str | float, grid: Mapping | None = None) -> dict:
+    """The steady base flow at one Mach number (no input; converged by residual)."""
+    case = _base(config, mach_value(config, mach), grid)
+    case["inputs"] = {}
+    case["baseflow"] = copy.deepcopy(dict(config["baseflow"]))
+    b = case["baseflow"]
+    case["time"] = _time(config, b["t_max"], b.get("check_every", 1.0))
+    return case
+
+
+def pulse_case(config: Mapping, mach: str | float, label: str, grid: Mapping | None = None) -> dict:
+    """Pulse DNS of one input (eq. 7) at one Mach number."""
+    p = config["pulse"]
+    return _forced(
+        config,
+        mach_value(config, mach),
+        {label: pulse_maneuver(config)},
+        p["t_end"],
+        p["dt_output"],
+        grid,
+        fine=(p["dt_output_fine"], p["t_fine"]),
+    )
+
+
+def sine_case(config: Mapping, mach: str | float, label: str, omega: str | float) -> dict:
+    """Sinusoidal-deflection DNS of one input at one frequency and Mach number."""
+    return _forced(
+        config,
+        mach_value(config, mach),
+        {label: sine_maneuver(config, omega)},
+        sine_t_end(config, omega),
+        config["sine"]["dt_output"],
+    )
+
+
+def maneuver_case(config: Mapping, mach: str | float, name: str) -> dict:
+    """DNS of a combined maneuver (several inputs at once)."""
+    inputs = maneuver_inputs(config, name)
+    if not inputs:
+        raise ConfigError(f"maneuvers.{name}.inputs", "no input of this maneuver is identified")
+    man = config["maneuvers"][name]
+    return _forced(config, mach_value(config, mach), inputs, man["t_end"], man["dt_output"])
+
+
+# ---- grid convergence of one pulse
+
+
+def grid_names(config: Mapping) -> list[str]:
+    return list(config["grid_convergence"]["grids"])
+
+
+def _merged_grid(config: Mapping, grids: Mapping, name: str, key: str) -> dict:
+    if name not in grids:
+        raise ConfigError(key, f"no grid named {name!r}")
+    merged = dict(config["grid"])
+    merged.update(grids[name])
+    return merged
+
+
+def grid_baseflow_case(config: Mapping, name: str) -> dict:
+    g = config["grid_convergence"]
+    grid = _merged_grid(config, g["grids"], name, "grid_convergence.grids")
+    return baseflow_case(config, float(g["mach"]), grid)
+
+
+def grid_pulse_case(config: Mapping, name: str) -> dict:
+    g = config["grid_convergence"]
+    grid = _merged_grid(config, g["grids"], name, "grid_convergence.grids")
+    return pulse_case(config, float(g["mach"]), g["input"], grid)
+
+
+# ---- steady-lift studies (check 6): the plate held at one input until steady
+
+
+def study_names(config: Mapping) -> list[str]:
+    return list(config["studies"])
+
+
+def _study(config: Mapping, study: str) -> Mapping:
+    if study not in config["studies"]:
+        raise ConfigError("studies", f"no study named {study!r} (have {study_names(config)})")
+    return config["studies"][study]
+
+
+def _study_grids(config: Mapping, study: str) -> Mapping:
+    """A study's grids: its own, else the grid_convergence family."""
+    return _study(config, study)["grids"] or config["grid_convergence"]["grids"]
+
+
+def study_grid_names(config: Mapping, study: str) -> list[str]:
+    """The grids of a study, coarsest first."""
+    return list(_study_grids(config, study))
+
+
+def study_labels(config: Mapping, study: str) -> list[str]:
+    """Held inputs of a study (a null value drops one, e.g. from an overlay)."""
+    labels = [k for k, v in _study(config, study)["inputs"].items() if v is not None]
+    if not labels:
+        raise ConfigError(f"studies.{study}.inputs", "every held input is null: nothing to run")
+    return labels
+
+
+def study_threads(config: Mapping, study: str) -> int:
+    """Threads of a study's runs: its `threads`, else resources.dns_threads."""
+    n = _study(config, study).get("threads")
+    return int(config["resources"]["dns_threads"] if n is None else n)
+
+
+def previous_grid(config: Mapping, study: str, grid: str) -> str | None:
+    """Under the study's `sequence`, the grid whose converged flow starts the run on `grid`
+    (the one listed before it); None for the first grid or without sequencing."""
+    names = study_grid_names(config, study)
+    if grid not in names:
+        raise ConfigError(f"studies.{study}.grids", f"no grid named {grid!r}")
+    i = names.index(grid)
+    if not _study(config, study)["sequence"] or i == 0:
+        return None
+    return names[i - 1]
+
+
+def _study_config(config: Mapping, study: str) -> dict:
+    """The config as the study's runs see it: its plate thickness and base-flow options."""
+    st = _study(config, study)
+    over: dict = {"baseflow": dict(st.get("baseflow") or {})}
+    if st.get("thickness") is not None:
+        over["body"] = {"thickness": st["thickness"]}
+    return merge(config, over)
+
+
+def steady_case(config: Mapping, study: str, grid: str, label: str) -> dict:
+    """The plate held at input `label` of study `study` on its grid `grid` (check 6)."""
+    st = _study(config, study)
+    grid_spec = _merged_grid(config, _study_grids(config, study), grid, f"studies.{study}.grids")
+    if label not in study_labels(config, study):
+        raise ConfigError(f"studies.{study}.inputs", f"no held input {label!r}")
+    case = baseflow_case(_study_config(config, study), float(st["mach"]), grid_spec)
+    case["inputs"] = {label: {"kind": "constant", "value": float(st["inputs"][label])}}
+    return case
+
+
+def thickness_trend_target(config: Mapping) -> float:
+    """The thickness the trend's laws are taken to: thickness_trend.target or body.thickness."""
+    target = config["thickness_trend"].get("target")
+    return float(config["body"]["thickness"] if target is None else target)
+
+
+# --------------------------------------------------------------------------------------------
+# the campaign as a whole
+
+
+def all_cases(config: Mapping, grid_convergence: bool = False) -> dict[str, dict]:
+    """Every DNS case of the campaign, keyed by a readable job id (for checks and listings);
+    with ``grid_convergence`` also those of the grid study and of every steady-lift study."""
+    cases: dict[str, dict] = {}
+    for m in mach_tags(config):
+        cases[f"baseflow M{m}"] = baseflow_case(config, m)
+        for label in input_labels(config):
+            cases[f"pulse M{m} {label}"] = pulse_case(config, m, label)
+            for w in omega_tags(config):
+                cases[f"sine M{m} {label} w{w}"] = sine_case(config, m, label, w)
+        for name in maneuver_names(config):
+            cases[f"maneuver M{m} {name}"] = maneuver_case(config, m, name)
+    if grid_convergence:
+        for name in grid_names(config):
+            cases[f"grid {name} baseflow"] = grid_baseflow_case(config, name)
+            cases[f"grid {name} pulse"] = grid_pulse_case(config, name)
+        for study in study_names(config):
+            for name in study_grid_names(config, study):
+                for label in study_labels(config, study):
+                    cases[f"steady {study} {name} {label}"] = steady_case(
+                        config, study, name, label
+                    )
+    return cases
+
+
+def validate_cases(config: Mapping, grid_convergence: bool = True) -> None:
+    """Run the DNS's own case validation on every case; raise ConfigError naming job and key."""
+    for job, case in all_cases(config, grid_convergence).items():
+        try:
+            validate_case(copy.deepcopy(case))
+        except CaseError as err:
+            raise ConfigError(job, str(err)) from err
+
+
+def job_counts(config: Mapping) -> dict[str, int]:
+    """Expected number of jobs per DNS and model rule of the default target ``all``."""
+    n_mach = len(config["mach"])
+    n_in = len(input_labels(config))
+    n_w = len(config["sine"]["omega"])
+    n_man = len(maneuver_names(config))
+    return {
+        "baseflow": n_mach,
+        "pulse": n_in * n_mach,
+        "identify": n_in * n_mach,
+        "rom": n_mach,
+        "sine": n_in * n_mach * n_w,
+        "bode": n_in * n_mach,
+        "maneuver": n_man * n_mach,
+        "maneuver_compare": n_man * n_mach,
+    }

@@ -1,0 +1,298 @@
+"""The campaign config: loading, validation against the schema, and the checks across keys.
+
+The same steps run when Snakemake parses the workflow (``workflow/rules/common.smk`` calls
+:func:`prepare` on Snakemake's ``config``) and outside it (:func:`load_config`):
+
+1. :func:`normalize_overrides` gives ``--config`` strings their YAML types;
+2. the steady-lift studies of ``config/studies/*.yaml`` are read into the ``studies`` block
+   (:func:`add_studies`; a study given in the config itself is merged on top of its file);
+3. the schema (``workflow/schemas/config.schema.yaml``) fills the defaults and refuses bad
+   types, ranges and unknown keys (:mod:`flexwing.schema`);
+4. :func:`check_config` adds the checks a schema cannot express.
+
+Every refusal is a :class:`ConfigError` whose ``key`` names the offending key.
+"""
+
+from __future__ import annotations
+
+import copy
+from collections.abc import Mapping
+from pathlib import Path
+
+import yaml
+
+from . import schema as _schema
+from .dns import case as _case  # noqa: F401 - registers the case schema the config refers to
+from .labels import mode_label, tag
+
+__all__ = [
+    "ConfigError",
+    "LIST_KEYS",
+    "merge",
+    "normalize_overrides",
+    "read_studies",
+    "add_studies",
+    "validate_config",
+    "check_config",
+    "prepare",
+    "load_config",
+    "input_labels",
+    "mach_tags",
+    "omega_tags",
+    "mach_value",
+    "omega_value",
+    "figure_mach",
+    "figure_inputs",
+]
+
+
+class ConfigError(ValueError):
+    """A campaign config that cannot be run; names the key."""
+
+    def __init__(self, key: str, message: str):
+        self.key = key
+        super().__init__(f"config key '{key}': {message}")
+
+
+# --------------------------------------------------------------------------------------------
+# reading
+
+
+def merge(base: Mapping, override: Mapping) -> dict:
+    """Recursive dict update as Snakemake applies ``--configfile`` and ``--config`` overlays."""
+    out = copy.deepcopy(dict(base))
+    for k, v in override.items():
+        if isinstance(v, Mapping) and isinstance(out.get(k), Mapping):
+            out[k] = merge(out[k], v)
+        else:
+            out[k] = copy.deepcopy(v)
+    return out
+
+
+#: top-level keys that are lists; a single value given on the command line is wrapped
+LIST_KEYS = ("modes", "rigid", "mach")
+
+
+def _typed(value):
+    if isinstance(value, str):
+        try:
+            parsed = yaml.safe_load(value)
+        except yaml.YAMLError:
+            return value
+        if parsed is None or isinstance(parsed, bool | int | float):
+            return parsed
+        return value
+    if isinstance(value, Mapping):
+        return {k: _typed(v) for k, v in value.items()}
+    if isinstance(value, list | tuple):
+        return [_typed(v) for v in value]
+    return value
+
+
+def normalize_overrides(config: dict) -> dict:
+    """Give command-line values their YAML types, in place, before schema validation.
+
+    ``snakemake --config modes=[1,2]`` reads the list with YAML's base loader, so its items
+    arrive as the strings ``'1'``, ``'2'``; numbers, booleans and null are converted back here
+    (no config value is meant to be a numeric string). ``--config modes=3`` becomes ``[3]``.
+    """
+    for key, value in list(config.items()):
+        config[key] = _typed(value)
+    for key in LIST_KEYS:
+        if key in config and not isinstance(config[key], list | tuple):
+            config[key] = [config[key]]
+    return config
+
+
+def read_studies(directory: str | Path) -> dict[str, dict]:
+    """Every ``*.yaml`` of ``directory`` as a study named by its file stem (sorted by name)."""
+    studies = {}
+    for path in sorted(Path(directory).glob("*.yaml")):
+        with open(path) as fh:
+            studies[path.stem] = yaml.safe_load(fh) or {}
+    return studies
+
+
+def add_studies(config: dict, directory: str | Path | None) -> dict:
+    """Put the study files of ``directory`` into ``config['studies']``, in place; a study the
+    config already gives (an overlay, ``--config``) is merged on top of its file."""
+    if directory is None:
+        return config
+    given = config.get("studies") or {}
+    if not isinstance(given, Mapping):
+        return config  # the schema refuses it, naming the key
+    files = read_studies(directory)
+    config["studies"] = {
+        name: merge(files.get(name, {}), given.get(name) or {}) for name in {**files, **given}
+    }
+    return config
+
+
+def validate_config(config: dict, schema: str | Path | Mapping) -> dict:
+    """Fill the schema's defaults into ``config`` in place and validate it (ConfigError)."""
+    sch = _schema.load_schema(schema) if not isinstance(schema, Mapping) else dict(schema)
+    try:
+        return _schema.validate(config, sch)
+    except _schema.SchemaError as err:
+        raise ConfigError(err.key, str(err).removeprefix(f"key '{err.key}': ")) from None
+
+
+# --------------------------------------------------------------------------------------------
+# labels and tags of the campaign
+
+
+def input_labels(config: Mapping) -> list[str]:
+    """Every identified input: ``mode{k}`` for the configured modes, then the rigid inputs."""
+    return [mode_label(int(k)) for k in config["modes"]] + list(config.get("rigid", []))
+
+
+def mach_tags(config: Mapping) -> list[str]:
+    return [tag(m) for m in config["mach"]]
+
+
+def omega_tags(config: Mapping) -> list[str]:
+    return [tag(w) for w in config["sine"]["omega"]]
+
+
+def _lookup(values, wildcard: str, key: str) -> float:
+    for v in values:
+        if tag(v) == wildcard:
+            return float(v)
+    raise ConfigError(key, f"no value with tag {wildcard!r} (have {[tag(v) for v in values]})")
+
+
+def mach_value(config: Mapping, mach: str | float) -> float:
+    """The config's Mach number for a wildcard tag (or a number already)."""
+    if isinstance(mach, int | float):
+        return float(mach)
+    return _lookup(config["mach"], mach, "mach")
+
+
+def omega_value(config: Mapping, omega: str | float) -> float:
+    if isinstance(omega, int | float):
+        return float(omega)
+    return _lookup(config["sine"]["omega"], omega, "sine.omega")
+
+
+def figure_mach(config: Mapping) -> str:
+    """Tag of the Mach number shown in figs. 2-4 (``figures.mach``, else the first)."""
+    fm = config["figures"]["mach"]
+    return tag(fm) if fm is not None else mach_tags(config)[0]
+
+
+def figure_inputs(config: Mapping) -> list[str]:
+    """Inputs of figs. 2-3: ``figures.pulse_inputs`` that are identified, else the first two."""
+    labels = input_labels(config)
+    chosen = [lab for lab in config["figures"]["pulse_inputs"] if lab in labels]
+    return chosen or labels[:2]
+
+
+# --------------------------------------------------------------------------------------------
+# checks across keys
+
+
+def _check_corners(corners, t_end, key):
+    c = list(corners)
+    if any(b <= a for a, b in zip(c, c[1:], strict=False)):
+        raise ConfigError(key, f"corners must increase strictly, got {c}")
+    if c[-1] >= t_end:
+        raise ConfigError(key, f"last corner {c[-1]} must come before t_end = {t_end}")
+
+
+def _check_studies(config: Mapping) -> None:
+    studies = config.get("studies", {})
+    for key, names in (
+        ("steady_lift.studies", config["steady_lift"]["studies"]),
+        ("thickness_trend.studies", config["thickness_trend"]["studies"]),
+    ):
+        missing = [n for n in names if n not in studies]
+        if missing:
+            raise ConfigError(key, f"no study {missing} (have {sorted(studies)})")
+    for name, st in studies.items():
+        if not [k for k, v in st["inputs"].items() if v is not None]:
+            raise ConfigError(f"studies.{name}.inputs", "every held input is null: nothing to run")
+        grids = st["grids"] or config["grid_convergence"]["grids"]
+        if len(grids) < 3:
+            raise ConfigError(f"studies.{name}.grids", "need at least three grids")
+
+
+def check_config(config: Mapping) -> list[str]:
+    """Checks across keys that the schema cannot express. Returns warnings; raises ConfigError.
+
+    Call after schema validation (defaults filled in).
+    """
+    warnings: list[str] = []
+    labels = input_labels(config)
+    if not labels:
+        raise ConfigError("modes", "no input to identify: give at least one mode or rigid input")
+    for key, tags in (("mach", mach_tags(config)), ("sine.omega", omega_tags(config))):
+        if len(set(tags)) != len(tags):
+            raise ConfigError(key, f"values collide in file names: {tags}")
+
+    p = config["pulse"]
+    if not p["t1"] < p["t2"] < p["t_end"]:
+        raise ConfigError("pulse", f"need t1 < t2 < t_end, got {p['t1']}, {p['t2']}, {p['t_end']}")
+    if p["w_max"] == 0:
+        raise ConfigError("pulse.w_max", "a pulse of zero amplitude identifies nothing")
+    if p["dt_output_fine"] > (p["t2"] - p["t1"]) and p["t_fine"] > p["t2"]:
+        warnings.append(
+            f"pulse.dt_output_fine = {p['dt_output_fine']} is longer than the pulse "
+            f"(t2 - t1 = {p['t2'] - p['t1']:g}): the fast response will be undersampled"
+        )
+    s = config["sine"]
+    if s["amplitude"] == 0:
+        raise ConfigError("sine.amplitude", "must be non-zero")
+
+    for name, man in config["maneuvers"].items():
+        key = f"maneuvers.{name}"
+        _check_corners(man["corners"], man["t_end"], f"{key}.corners")
+        for label, spec in man["inputs"].items():
+            if "corners" in spec:
+                _check_corners(spec["corners"], man["t_end"], f"{key}.inputs.{label}.corners")
+        dropped = [lab for lab in man["inputs"] if lab not in labels]
+        if dropped:
+            kept = [lab for lab in man["inputs"] if lab in labels]
+            warnings.append(
+                f"maneuver '{name}': inputs {dropped} are not identified in this campaign "
+                f"(modes/rigid) and are left out; "
+                + (f"it runs with {kept}" if kept else "the maneuver is skipped")
+            )
+
+    fm = config["figures"]["mach"]
+    if fm is not None and tag(fm) not in mach_tags(config):
+        raise ConfigError("figures.mach", f"{fm} is not one of mach = {config['mach']}")
+    g = config["grid_convergence"]
+    if len(g["grids"]) < 3:
+        raise ConfigError("grid_convergence.grids", "need at least three grids")
+    _check_studies(config)
+    return warnings
+
+
+# --------------------------------------------------------------------------------------------
+# all steps
+
+
+def prepare(config: dict, schema, studies: str | Path | None = None) -> list[str]:
+    """Steps 1-4 of the module docstring on ``config`` in place; returns the warnings."""
+    normalize_overrides(config)
+    add_studies(config, studies)
+    validate_config(config, schema)
+    return check_config(config)
+
+
+def load_config(
+    *paths, schema, studies: str | Path | None = None, overrides: Mapping | None = None
+) -> tuple[dict, list[str]]:
+    """Read YAML config files (later ones overlay earlier ones), then :func:`prepare`.
+
+    ``studies``: the folder of study files (``config/studies``), else only the studies the
+    files give. Returns the config with defaults filled in and the warnings.
+    """
+    config: dict = {}
+    for path in paths:
+        with open(path) as fh:
+            config = merge(config, yaml.safe_load(fh) or {})
+    if overrides:
+        config = merge(config, overrides)
+    warnings = prepare(config, schema, studies)
+    return config, warnings

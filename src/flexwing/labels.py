@@ -1,0 +1,75 @@
+"""Names of things, one definition each: input labels, mode numbers, file-name tags.
+
+- Input labels are ``mode1`` ... ``modeN`` (the camber modes of paper eq. 4), ``pitch`` and
+  ``plunge`` (rigid inputs). :data:`INPUT_PATTERN` is also the Snakemake wildcard constraint, the
+  DNS case schema's pattern and (checked by a test) the campaign schema's ``$defs/input_label``.
+- Maneuver, grid and study names match :data:`NAME_PATTERN`.
+- Numbers (Mach numbers, frequencies) appear in file names through :func:`tag`
+  (``0.2`` -> ``"0.2"``, ``4.0`` -> ``"4"``).
+
+This module imports nothing of the project.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+
+import numpy as np
+
+__all__ = [
+    "INPUT_PATTERN",
+    "MODE_PATTERN",
+    "NAME_PATTERN",
+    "TAG_PATTERN",
+    "RIGID_INPUTS",
+    "mode_number",
+    "mode_label",
+    "is_input_label",
+    "tag",
+]
+
+#: ``mode{k}`` with k >= 1 and no leading zero; group 1 is k.
+MODE_PATTERN = r"mode([1-9][0-9]*)"
+#: the rigid inputs, in the order the campaign lists them
+RIGID_INPUTS = ("pitch", "plunge")
+#: every input label (a regular expression without anchors or groups)
+INPUT_PATTERN = r"mode[1-9][0-9]*|pitch|plunge"
+#: names of maneuvers, grids and studies (they become file names: no "/", no "..")
+NAME_PATTERN = r"[A-Za-z][A-Za-z0-9_-]{0,63}"
+#: tags of numbers in file names (Mach numbers, frequencies)
+TAG_PATTERN = r"[0-9]+(\.[0-9]+)?"
+
+_MODE = re.compile(MODE_PATTERN)
+_INPUT = re.compile(INPUT_PATTERN)
+
+
+def mode_number(label: str) -> int | None:
+    """k of ``mode{k}``; None for any other label (rigid inputs)."""
+    m = _MODE.fullmatch(label)
+    return int(m.group(1)) if m else None
+
+
+def mode_label(k: int) -> str:
+    """``mode{k}`` for a mode number k >= 1."""
+    if int(k) != k or k < 1:
+        raise ValueError(f"a mode number is an integer >= 1, got {k!r}")
+    return f"mode{int(k)}"
+
+
+def is_input_label(label: str) -> bool:
+    return bool(_INPUT.fullmatch(label))
+
+
+def tag(x: float) -> str:
+    """The file-name tag of a number: shortest positional decimal, no exponent, no sign.
+
+    >>> tag(0.2), tag(4.0), tag(0.05)
+    ('0.2', '4', '0.05')
+    """
+    if not (isinstance(x, int | float) and math.isfinite(x) and x >= 0):
+        raise ValueError(f"cannot tag {x!r}: need a finite number >= 0")
+    s = np.format_float_positional(float(x), trim="-")
+    if not re.fullmatch(TAG_PATTERN, s):  # pragma: no cover - format_float_positional guarantees
+        raise ValueError(f"tag {s!r} of {x!r} is not a plain decimal")
+    return s

@@ -1,0 +1,124 @@
+"""Results of the campaign gathered into tables: the model summary and the cost of the DNS jobs.
+
+The rule scripts hand over the paths of a stage's outputs; these functions read them (netCDF
+with xarray, the control facts' YAML, Snakemake's benchmark TSV) and return plain rows or
+pandas tables. :func:`plain` turns numpy and complex values into YAML-safe ones.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import xarray as xr
+import yaml
+
+from .rom import load_model
+
+__all__ = ["plain", "open_all", "summary_rows", "cost_table"]
+
+
+def plain(obj):
+    """numpy scalars/arrays and complex numbers as plain YAML-safe Python values.
+
+    Complex numbers become ``[real, imag]`` pairs; arrays become lists.
+    """
+    if isinstance(obj, Mapping):
+        return {str(k): plain(v) for k, v in obj.items()}
+    if isinstance(obj, np.ndarray):
+        return [plain(v) for v in obj.tolist()]
+    if isinstance(obj, list | tuple):
+        return [plain(v) for v in obj]
+    if isinstance(obj, complex | np.complexfloating):
+        return [float(obj.real), float(obj.imag)]
+    if isinstance(obj, np.bool_ | bool):
+        return bool(obj)
+    if isinstance(obj, np.integer):
+        return int(obj)
+    if isinstance(obj, np.floating):
+        return float(obj)
+    if obj is None or isinstance(obj, str | int | float):
+        return obj
+    return str(obj)
+
+
+def open_all(paths) -> list:
+    """Open netCDF files fully into memory (the files are closed again)."""
+    out = []
+    for path in paths:
+        with xr.open_dataset(path) as ds:
+            out.append(ds.load())
+    return out
+
+
+def summary_rows(machs, inputs, maneuvers, models, pulse, bode, control, maneuver) -> list[dict]:
+    """Load the per-(Mach, input) results for :func:`flexwing.validation.summary_table`.
+
+    The path lists are in the order of the workflow's ``expand`` (Mach outer, input inner;
+    maneuvers: Mach outer, name inner).
+    """
+    keys = [(m, k) for m in machs for k in inputs]
+    for what, paths in (("models", models), ("pulse", pulse), ("bode", bode), ("control", control)):
+        if len(paths) != len(keys):
+            raise ValueError(f"{what}: {len(paths)} files for {len(keys)} (Mach, input) pairs")
+    man_keys = [(m, n) for m in machs for n in maneuvers]
+    if len(maneuver) != len(man_keys):
+        raise ValueError(f"maneuver: {len(maneuver)} files for {len(man_keys)} (Mach, name)")
+    comps = dict(zip(man_keys, open_all(maneuver), strict=True))
+    rows = []
+    for i, (m, k) in enumerate(keys):
+        with open(control[i]) as fh:
+            facts = yaml.safe_load(fh)
+        (p,) = open_all([pulse[i]])
+        (b,) = open_all([bode[i]])
+        rows.append(
+            {
+                "mach": float(m),
+                "input": k,
+                "model": load_model(models[i]),
+                "control": facts,
+                "pulse": p,
+                "bode": b,
+                "maneuvers": {n: comps[(mm, n)] for (mm, n) in man_keys if mm == m},
+            }
+        )
+    return rows
+
+
+def cost_table(runs, benchmarks):
+    """Cost of every DNS job: Snakemake's benchmark (wall time, memory) and the run's own
+    counters (steps, cells, throughput) from its attributes. The last row is the total.
+    """
+    records = []
+    for run, bench in zip(runs, benchmarks, strict=True):
+        rec = {"run": str(run)}
+        parts = Path(run).parts
+        rec["kind"] = parts[-2] if parts[-2] in ("pulse", "sine", "maneuver") else "baseflow"
+        if Path(bench).exists():
+            b = pd.read_csv(bench, sep="\t")
+            rec["wall_s"] = float(b["s"].iloc[-1])
+            rec["max_rss_mb"] = float(b["max_rss"].iloc[-1]) if "max_rss" in b else math.nan
+            rec["cpu_time_s"] = float(b["cpu_time"].iloc[-1]) if "cpu_time" in b else math.nan
+        with xr.open_dataset(run) as ds:
+            attrs = dict(ds.attrs)
+        for key in (
+            "steps",
+            "wall_time_s",
+            "cell_steps_per_s",
+            "grid_nx",
+            "grid_ny",
+            "dt_min",
+            "dt_max",
+        ):
+            if key in attrs and np.ndim(attrs[key]) == 0:
+                rec[key] = attrs[key]
+        records.append(rec)
+    table = pd.DataFrame.from_records(records)
+    total = {"run": "total", "kind": "all"}
+    for col in ("wall_s", "cpu_time_s", "steps", "wall_time_s"):
+        if col in table:
+            total[col] = float(pd.to_numeric(table[col], errors="coerce").sum())
+    return pd.concat([table, pd.DataFrame([total])], ignore_index=True)

@@ -1,0 +1,389 @@
+"""flexwing.config and flexwing.cases: config validation (schema + cross-key checks, without
+Snakemake), the steady-lift studies, and config -> DNS cases."""
+
+from __future__ import annotations
+
+import copy
+import math
+from pathlib import Path
+
+import pytest
+import yaml
+from conftest import SCHEMA, STUDIES, load_campaign
+
+from flexwing import cases, labels
+from flexwing import config as campaign
+from flexwing.config import ConfigError
+from flexwing.dns.case import BODY_SCHEMA, GAS_PROPERTIES, validate_case
+from flexwing.maneuvers import maneuver_from_dict
+from flexwing.results import plain
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def load(*extra, overrides=None):
+    return load_campaign(*[ROOT / e for e in extra], overrides=overrides)
+
+
+@pytest.fixture(scope="module")
+def default():
+    return load()
+
+
+def test_tags_are_plain_decimals():
+    assert labels.tag(0.2) == "0.2"
+    assert labels.tag(4.0) == "4"
+    assert labels.tag(0.05) == "0.05"
+    assert labels.tag(1e-5) == "0.00001"
+    with pytest.raises(ValueError):
+        labels.tag(-1.0)
+    with pytest.raises(ValueError):
+        labels.tag(math.nan)
+
+
+def test_default_config_is_the_laptop_campaign(default):
+    assert campaign.input_labels(default) == ["mode1", "mode2", "mode3"]
+    assert campaign.mach_tags(default) == ["0.2"]
+    assert default["reynolds"] == 100.0
+    assert cases.maneuver_names(default) == ["combined"]
+
+
+def test_every_shipped_config_and_study_validates_and_builds_valid_cases():
+    """config.yaml, the paper overlay and every study of config/studies build valid DNS cases;
+    the user's config/ holds only what a user edits."""
+    assert sorted(p.name for p in (ROOT / "config").glob("*.yaml")) == ["config.yaml", "paper.yaml"]
+    studies = sorted(p.stem for p in STUDIES.glob("*.yaml"))
+    assert {"default", "fine", "thickness", "consistent", "lean_t2", "lean_t09"} <= set(studies)
+    for extra in ([], ["config/paper.yaml"]):
+        config = load(*extra)
+        assert sorted(config["studies"]) == studies
+        all_cases = cases.all_cases(config, grid_convergence=True)
+        assert sum(k.startswith("steady ") for k in all_cases) > 100
+        for job, case in all_cases.items():
+            validate_case(copy.deepcopy(case)), job
+
+
+@pytest.mark.parametrize("study", ["consistent_t3", "lean_t09"])
+def test_a_study_with_fewer_than_three_grids_is_refused_naming_its_grids_key(study):
+    """A study cut to one grid (what the old fourth-grid overlays were alone) is refused before
+    any compute, naming studies.<study>.grids."""
+    grids = load()["studies"][study]["grids"]
+    one = {study: {"grids": {name: None for name in list(grids)[:-1]}}}
+    with pytest.raises(ConfigError) as info:
+        load(overrides={"studies": one})
+    assert f"studies.{study}.grids" in str(info.value)
+
+
+@pytest.mark.parametrize("mode", [2, 3])
+def test_every_mode_runs_on_the_same_fourth_grid_of_the_0_9_percent_study(mode):
+    """The 0.9 % lean study's fourth grid (l090_s5) is run for modes 1-3 from one definition:
+    the same case but the input, each run on its own file."""
+    config = load()
+    names = cases.study_grid_names(config, "lean_t09")
+    assert names[-1] == "l090_s5" and len(names) == 4
+    assert cases.study_labels(config, "lean_t09") == ["mode1", "mode2", "mode3"]
+    for grid in names:
+        a = cases.steady_case(config, "lean_t09", grid, "mode1")
+        b = cases.steady_case(config, "lean_t09", grid, f"mode{mode}")
+        assert a["grid"] == b["grid"] and a["body"] == b["body"], grid
+        assert a["body"]["thickness"] == 0.009
+
+
+def test_paper_config_reproduces_the_paper(default):
+    paper = load("config/paper.yaml")
+    assert paper["modes"] == list(range(1, 11))
+    case = cases.pulse_case(paper, "0.2", "mode1")
+    assert case["grid"] == {"extent": 60.0, "nx": 409, "ny": 460, "dx_min": 0.001}
+    man = case["inputs"]["mode1"]
+    assert man == {"kind": "linear_ramp", "w_max": 0.0017453, "a": 1000.0, "t1": 0.01, "t2": 0.011}
+    assert case["flow"]["mach"] == 0.2 and case["flow"]["reynolds"] == 100.0
+    assert case["body"]["thickness"] == 0.009
+
+
+def test_sweep_fans_out(default):
+    sweep = load("tests/configs/sweep.yaml")
+    counts = cases.job_counts(sweep)
+    assert counts["pulse"] == 8
+    assert counts["baseflow"] == 2
+    assert counts["sine"] == 4 * 2 * 4
+    pulses = [k for k in cases.all_cases(sweep) if k.startswith("pulse")]
+    assert len(pulses) == 8 and "pulse M0.1 mode4" in pulses
+
+
+def test_cli_override_strings_are_typed():
+    """`snakemake --config modes=[1,2]` hands over ['1', '2'] (YAML base loader)."""
+    config = load(overrides={"modes": ["1", "2"], "mach": ["0.1"], "sine": {"omega": ["2"]}})
+    assert config["modes"] == [1, 2]
+    assert config["mach"] == [0.1]
+    assert config["sine"]["omega"] == [2]
+    assert load(overrides={"modes": "3"})["modes"] == [3]
+
+
+def test_cases_follow_the_dns_contract(default):
+    base = cases.baseflow_case(default, "0.2")
+    assert base["inputs"] == {}
+    pulse = cases.pulse_case(default, "0.2", "mode2")
+    assert list(pulse["inputs"]) == ["mode2"]
+    # the sections that define the base flow are the same in every run restarted from it
+    for key in ("flow", "grid", "body", "numerics"):
+        assert pulse[key] == base[key]
+    assert validate_case(pulse)["time"]["t_end"] == default["pulse"]["t_end"]
+
+
+def test_sine_case_ends_on_whole_periods_after_settling(default):
+    for w in campaign.omega_tags(default):
+        case = cases.sine_case(default, "0.2", "mode1", w)
+        man = maneuver_from_dict(case["inputs"]["mode1"])
+        omega = campaign.omega_value(default, w)
+        t_end = case["time"]["t_end"]
+        period = 2 * math.pi / omega
+        fit_start = t_end - default["sine"]["fit_periods"] * period
+        assert fit_start >= default["sine"]["settle_time"] - 1e-9
+        assert fit_start >= man.ramp_periods * period - 1e-9
+        assert t_end - fit_start >= default["sine"]["fit_periods"] * period - 1e-9
+
+
+def test_maneuver_case_uses_overrides_and_drops_unidentified_inputs():
+    config = load(
+        overrides={
+            "modes": [1, 2],
+            "maneuvers": {"combined": {"inputs": {"mode2": {"w_max": 0.002, "a": 20.0}}}},
+        }
+    )
+    inputs = cases.maneuver_inputs(config, "combined")
+    assert list(inputs) == ["mode1", "mode2"]  # mode3 is not identified: left out
+    assert inputs["mode2"]["a"] == 20.0 and inputs["mode2"]["w_max"] == 0.002
+    assert inputs["mode1"]["a"] == 11.0
+    assert [inputs["mode1"][k] for k in ("t1", "t2", "t3", "t4")] == [1.0, 3.0, 4.0, 6.0]
+    warnings = campaign.check_config(config)
+    assert any("mode3" in w for w in warnings)
+    case = cases.maneuver_case(config, "0.2", "combined")
+    assert set(case["inputs"]) == {"mode1", "mode2"}
+    assert case["time"]["t_end"] == 10.0
+
+
+def test_maneuver_without_identified_input_is_skipped():
+    config = load(overrides={"modes": [5]})
+    assert cases.maneuver_names(config) == []
+    assert cases.job_counts(config)["maneuver"] == 0
+
+
+def test_rigid_inputs_join_every_stage():
+    config = load(overrides={"rigid": ["pitch", "plunge"]})
+    assert campaign.input_labels(config)[-2:] == ["pitch", "plunge"]
+    assert cases.job_counts(config)["pulse"] == 5
+    assert "pulse M0.2 pitch" in cases.all_cases(config)
+
+
+def test_wildcard_lookup_refuses_unknown_tags(default):
+    assert campaign.mach_value(default, "0.2") == 0.2
+    with pytest.raises(ConfigError, match="mach"):
+        campaign.mach_value(default, "0.3")
+
+
+# ---- bad edits fail at parse time, naming the key
+
+
+@pytest.mark.parametrize(
+    "override, key",
+    [
+        ({"mach": [0.9]}, "mach"),
+        ({"modes": [0]}, "modes"),
+        ({"modes": [1, 1]}, "modes"),
+        ({"reynolds": -100.0}, "reynolds"),
+        ({"pulse": {"a": 0}}, "a"),
+        ({"pulse": {"wmax": 0.1}}, "wmax"),
+        ({"unknown_block": 1}, "unknown_block"),
+        ({"rigid": ["yaw"]}, "rigid"),
+        ({"grid": {"nx": 10.5}}, "nx"),
+        ({"maneuvers": {"../evil": {"inputs": {"mode1": {"w_max": 0.1}}}}}, "../evil"),
+        ({"maneuvers": {"a/b": {"inputs": {"mode1": {"w_max": 0.1}}}}}, "a/b"),
+        ({"maneuvers": {"ok": {"inputs": {"mode1/x": {"w_max": 0.1}}}}}, "mode1/x"),
+        ({"figures": {"pulse_inputs": ["mode1; rm -rf /"]}}, "pulse_inputs"),
+        ({"grid_convergence": {"grids": {"a": {}, "b": {}, "c d": {}}}}, "c d"),
+        ({"studies": {"default": {"inputs": {"plunge": 0.01}}}}, "plunge"),
+        ({"studies": {"default": {"inputs": {"mode1": 0.0}}}}, "mode1"),
+        ({"studies": {"default": {"grids": {"a": {}, "b": {}}}}}, "grids"),
+        ({"studies": {"../tables/x": {"inputs": {"mode1": 0.01}}}}, "../tables/x"),  # a file
+        ({"studies": {"default": {"thikness": 0.01}}}, "thikness"),
+        ({"studies": {"default": {"baseflow": {"residual": 1e-6}}}}, "residual"),
+        ({"steady_lift": {"studies": ["a/b"]}}, "a/b"),
+        ({"gas": {"gamma": 1.9}}, "gamma"),  # the DNS case's limit: at most 5/3
+        ({"body": {"bdim_order": 2}}, "bdim_order"),
+        ({"thickness_trend": {"target": -0.009}}, "target"),
+        ({"thickness_trend": {"studies": ["consistent", "a/b"]}}, "a/b"),
+        ({"thickness_trend": {"studies": ["consistent"]}}, "studies"),
+    ],
+)
+def test_schema_rejects_bad_edits(override, key):
+    with pytest.raises(ConfigError) as err:
+        load(overrides=override)
+    assert key in str(err.value.args) or key in str(err.value)
+
+
+@pytest.mark.parametrize(
+    "override, key",
+    [
+        ({"pulse": {"t1": 0.5, "t2": 0.1}}, "pulse"),
+        ({"pulse": {"w_max": 0.0}}, "pulse.w_max"),
+        ({"maneuvers": {"combined": {"corners": [1.0, 3.0, 2.0, 6.0]}}}, "combined.corners"),
+        ({"maneuvers": {"combined": {"t_end": 5.0}}}, "combined.corners"),
+        ({"figures": {"mach": 0.3}}, "figures.mach"),
+        ({"modes": [], "rigid": []}, "modes"),
+        ({"steady_lift": {"studies": ["nowhere"]}}, "steady_lift.studies"),
+        ({"thickness_trend": {"studies": ["consistent", "nowhere"]}}, "thickness_trend.studies"),
+    ],
+)
+def test_cross_key_checks_name_the_key(override, key):
+    with pytest.raises(ConfigError) as err:
+        load(overrides=override)
+    assert key in err.value.key
+
+
+def test_dns_case_errors_surface_with_the_job():
+    config = load(overrides={"grid": {"extent": 10.0}})  # default sponge covers the plate
+    with pytest.raises(ConfigError, match="sponge_width"):
+        cases.validate_cases(config)
+
+
+def test_plain_is_yaml_safe():
+    import numpy as np
+
+    data = {"z": np.array([1 + 2j, -0.5]), "n": np.int64(3), "b": np.bool_(True), "x": None}
+    out = plain(data)
+    assert yaml.safe_load(yaml.safe_dump(out)) == {
+        "z": [[1.0, 2.0], [-0.5, 0.0]],
+        "n": 3,
+        "b": True,
+        "x": None,
+    }
+
+
+def test_steady_lift_cases_hold_constant_inputs_on_the_study_grids(default):
+    """Check 6: one steady case per (study, grid, input); inputs of kind 'constant'; a study's
+    grids default to the grid_convergence family and can be given their own."""
+    grids = cases.study_grid_names(default, "default")
+    assert grids == cases.grid_names(default)
+    for g in grids:
+        for label in cases.study_labels(default, "default"):
+            case = validate_case(cases.steady_case(default, "default", g, label))
+            (man,) = case["inputs"].values()
+            assert man == {
+                "kind": "constant",
+                "value": default["studies"]["default"]["inputs"][label],
+            }
+            assert case["grid"]["nx"] == default["grid_convergence"]["grids"][g]["nx"]
+    own = load(overrides={"studies": {"default": {"grids": {"a": {"nx": 100, "ny": 80,
+               "dx_min": 0.03}, "b": {}, "c": {}}}}})  # fmt: skip
+    assert cases.study_grid_names(own, "default") == ["a", "b", "c"]
+    assert cases.steady_case(own, "default", "a", "pitch")["grid"]["nx"] == 100
+    with pytest.raises(ConfigError):
+        cases.steady_case(default, "default", "nowhere", "pitch")
+    with pytest.raises(ConfigError, match="no study"):
+        cases.steady_case(default, "nowhere", "fine", "pitch")
+
+
+def test_a_study_sets_its_thickness_and_base_flow_options_over_the_campaigns(default):
+    """A study's `thickness` and `baseflow` reach its cases (and only its cases); the other body
+    keys and base-flow options are the campaign's."""
+    case = cases.steady_case(default, "consistent_t3", "c300_s2", "mode1")
+    assert case["body"] == {**default["body"], "thickness": 0.03}
+    assert case["baseflow"] == {**default["baseflow"], "local_time_step": True,
+                                "residual_tol": 3.0e-6}  # fmt: skip
+    assert cases.baseflow_case(default, "0.2")["body"]["thickness"] == 0.009
+    assert cases.study_threads(default, "consistent_t3") == 2
+    assert cases.study_threads(default, "default") == default["resources"]["dns_threads"]
+
+
+def test_steady_grid_sequencing_starts_each_grid_from_the_one_before(default):
+    """A study's `sequence`: the first grid starts from rest, each later one from the previous
+    grid's steady run of the same input; off by default."""
+    assert cases.previous_grid(default, "default", "fine") is None
+    seq = load(overrides={"studies": {"default": {"sequence": True}}})
+    names = cases.study_grid_names(seq, "default")
+    assert cases.previous_grid(seq, "default", names[0]) is None
+    assert cases.previous_grid(seq, "default", names[2]) == names[1]
+    with pytest.raises(ConfigError, match="studies.default.grids"):
+        cases.previous_grid(seq, "default", "nowhere")
+
+
+def test_steady_lift_null_input_drops_an_inherited_one(default):
+    few = load(overrides={"studies": {"default": {"inputs": {"pitch": None, "mode3": None}}}})
+    assert cases.study_labels(few, "default") == ["mode1", "mode2"]
+    with pytest.raises(ConfigError, match="studies.default.inputs"):
+        cases.steady_case(few, "default", "fine", "pitch")
+    none = {k: None for k in default["studies"]["default"]["inputs"]}
+    with pytest.raises(ConfigError, match="every held input is null"):
+        load(overrides={"studies": {"default": {"inputs": none}}})
+
+
+def test_local_time_step_reaches_base_flow_and_steady_cases_only_when_set(default):
+    """baseflow.local_time_step: absent from the cases unless set, so that the default
+    campaign's cases (the rules' params) do not change; set, it reaches base flows and steady
+    runs; not a boolean, the schema refuses it naming the key."""
+    assert (
+        "local_time_step" not in cases.steady_case(default, "default", "fine", "mode1")["baseflow"]
+    )
+    assert "local_time_step" not in cases.baseflow_case(default, 0.2)["baseflow"]
+    lts = load(overrides={"baseflow": {"local_time_step": True}})
+    for case in (
+        cases.steady_case(lts, "default", "fine", "mode1"),
+        cases.baseflow_case(lts, 0.2),
+    ):
+        assert validate_case(case)["baseflow"]["local_time_step"] is True
+    with pytest.raises(ConfigError, match="local_time_step"):
+        load(overrides={"baseflow": {"local_time_step": "often"}})
+
+
+def test_thickness_trend_names_its_studies_and_defaults_to_the_body(default):
+    assert default["thickness_trend"]["studies"] == [
+        "consistent_t3",
+        "consistent",
+        "consistent_t6",
+        "consistent_t8",
+    ]
+    assert cases.thickness_trend_target(default) == default["body"]["thickness"] == 0.009
+    edited = load(overrides={"thickness_trend": {"target": 0.02}})
+    assert cases.thickness_trend_target(edited) == 0.02
+
+
+# ---- one definition of each fact
+
+
+def test_the_schema_takes_its_labels_and_the_body_and_gas_blocks_from_the_library():
+    """The input-label and name patterns of the campaign schema are the library's; the body and
+    gas blocks are the DNS case schema's (defaults and limits), filled in as the DNS fills them."""
+    schema = yaml.safe_load(SCHEMA.read_text())
+    assert schema["$defs"]["input_label"]["pattern"] == f"^({labels.INPUT_PATTERN})$"
+    assert schema["$defs"]["name"]["pattern"] == f"^{labels.NAME_PATTERN}$"
+    assert schema["properties"]["body"]["$ref"] == "urn:flexwing:case#/$defs/body"
+    assert schema["properties"]["gas"]["$ref"] == "urn:flexwing:case#/$defs/gas"
+    config = load()
+    dns = validate_case({})
+    assert config["body"] == dns["body"]
+    assert config["body"] == {k: v["default"] for k, v in BODY_SCHEMA["properties"].items()}
+    assert config["gas"] == {k: v["default"] for k, v in GAS_PROPERTIES.items()}
+
+
+def test_the_library_validates_configs_as_snakemake_does(tmp_path):
+    """flexwing.config fills the schema's defaults with the same rule as
+    snakemake.utils.validate, so the workflow and the library see the same config."""
+    from snakemake.utils import validate
+
+    raw = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
+    raw["studies"] = campaign.read_studies(STUDIES)
+    ours = campaign.validate_config(copy.deepcopy(raw), SCHEMA)
+    # Snakemake cannot resolve the case schema's urn: give it the same schema with them inlined
+    resolved = yaml.safe_load(SCHEMA.read_text())
+    resolved["properties"]["body"] = BODY_SCHEMA
+    resolved["properties"]["gas"] = {
+        "type": "object",
+        "additionalProperties": False,
+        "properties": GAS_PROPERTIES,
+        "default": {},
+    }
+    path = tmp_path / "resolved.schema.yaml"
+    path.write_text(yaml.safe_dump(resolved))
+    theirs = copy.deepcopy(raw)
+    validate(theirs, str(path))
+    assert ours == theirs

@@ -1,0 +1,60 @@
+"""The one helper module of the rule scripts: the Snakemake side of every job.
+
+Snakemake puts this folder on ``sys.path`` when it runs a script, so a script says
+``from _common import logged``. Nothing here is physics: logging, threads, the DNS job body.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import os
+import traceback
+from pathlib import Path
+
+
+@contextlib.contextmanager
+def logged(path: str | os.PathLike):
+    """Send a rule script's stdout and stderr (tracebacks included) to its log file.
+
+    Yields the open log stream (line-buffered; appended to, so a resumed run keeps the history
+    of the interrupted one).
+    """
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    with (
+        open(path, "a", buffering=1) as log,
+        contextlib.redirect_stdout(log),
+        contextlib.redirect_stderr(log),
+    ):
+        try:
+            yield log
+        except BaseException:
+            traceback.print_exc(file=log)
+            raise
+
+
+def set_threads(n: int) -> int:
+    """Limit numba's parallel kernels to the rule's ``threads``; returns the number used."""
+    import numba
+
+    n = max(1, min(int(n), numba.config.NUMBA_NUM_THREADS))
+    numba.set_num_threads(n)
+    return n
+
+
+def run_dns_job(snakemake, runner, what: str, *extra_inputs) -> None:
+    """The body of every DNS job: log to the rule's log, limit numba to the rule's threads,
+    make the checkpoint's folder and call ``runner(case, output, *extra_inputs, log=...,
+    checkpoint_path=...)`` (`run_baseflow`, `run_steady`, `run_forced`)."""
+    with logged(snakemake.log[0]) as log:
+        n = set_threads(snakemake.threads)
+        checkpoint = Path(snakemake.params.checkpoint)
+        checkpoint.parent.mkdir(parents=True, exist_ok=True)
+        print(f"flexwing {what} -> {snakemake.output[0]} on {n} thread(s)", file=log)
+        runner(
+            dict(snakemake.params.case),
+            snakemake.output[0],
+            *extra_inputs,
+            log=log,
+            checkpoint_path=str(checkpoint),
+        )
