@@ -35,6 +35,28 @@ def load_campaign(*extra, overrides=None):
     return load_config(*paths, schema=SCHEMA, studies=STUDIES, overrides=overrides)[0]
 
 
+def job_counts(config):
+    """The number of jobs per DNS and model rule that the default target ``all`` must plan for
+    a config (the oracle of the DAG tests)."""
+    from flexwing.cases import maneuver_names
+    from flexwing.config import input_labels
+
+    n_mach = len(config["mach"])
+    n_in = len(input_labels(config))
+    n_w = len(config["sine"]["omega"])
+    n_man = len(maneuver_names(config))
+    return {
+        "baseflow": n_mach,
+        "pulse": n_in * n_mach,
+        "identify": n_in * n_mach,
+        "rom": n_mach,
+        "sine": n_in * n_mach * n_w,
+        "bode": n_in * n_mach,
+        "maneuver": n_man * n_mach,
+        "maneuver_compare": n_man * n_mach,
+    }
+
+
 @pytest.fixture
 def campaign_config():
     """`campaign_config(overrides=...)`: :func:`load_campaign` as a fixture."""

@@ -9,7 +9,7 @@ from pathlib import Path
 
 import pytest
 import yaml
-from conftest import SCHEMA, STUDIES, load_campaign
+from conftest import SCHEMA, STUDIES, job_counts, load_campaign
 
 from flexwing import cases, labels
 from flexwing import config as campaign
@@ -102,7 +102,7 @@ def test_paper_config_reproduces_the_paper(default):
 
 def test_sweep_fans_out(default):
     sweep = load("tests/configs/sweep.yaml")
-    counts = cases.job_counts(sweep)
+    counts = job_counts(sweep)
     assert counts["pulse"] == 8
     assert counts["baseflow"] == 2
     assert counts["sine"] == 4 * 2 * 4
@@ -165,13 +165,13 @@ def test_maneuver_case_uses_overrides_and_drops_unidentified_inputs():
 def test_maneuver_without_identified_input_is_skipped():
     config = load(overrides={"modes": [5]})
     assert cases.maneuver_names(config) == []
-    assert cases.job_counts(config)["maneuver"] == 0
+    assert job_counts(config)["maneuver"] == 0
 
 
 def test_rigid_inputs_join_every_stage():
     config = load(overrides={"rigid": ["pitch", "plunge"]})
     assert campaign.input_labels(config)[-2:] == ["pitch", "plunge"]
-    assert cases.job_counts(config)["pulse"] == 5
+    assert job_counts(config)["pulse"] == 5
     assert "pulse M0.2 pitch" in cases.all_cases(config)
 
 

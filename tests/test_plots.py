@@ -44,7 +44,9 @@ def test_wing_shape_is_eq4():
 
 
 def test_fig1(tmp_path):
-    fig = plots.fig1_maneuver({"label": "mode1", **RAMP})
+    from flexwing.maneuvers import around_corners
+
+    fig = plots.fig1_maneuver({"label": "mode1", **RAMP}, around_corners(RAMP))
     check_written(plots.save_figure(fig, tmp_path / "fig1.png", dpi=60))
 
 
@@ -90,7 +92,9 @@ def test_fig4(tmp_path):
 
 def test_sweeps(tmp_path):
     comps = [pulse_comparison(f"mode{k}", C_W=(-1) ** (k + 1) * 2.0 / k) for k in (1, 2, 3, 4)]
-    fig = plots.pulse_vs_mode(comps, fast_window=0.5)
+    table = validation.mode_sweep_table(comps, fast_window=0.5)
+    assert list(table["k"]) == [1, 2, 3, 4]
+    fig = plots.pulse_vs_mode(table)
     check_written(plots.save_figure(fig, tmp_path / "mode.png", dpi=60))
     comps = [pulse_comparison("mode1", mach=m) for m in (0.1, 0.2, 0.3)]
     fig = plots.pulse_vs_mach(comps, fast_window=0.5)

@@ -48,7 +48,6 @@ __all__ = [
     "thickness_trend_target",
     "all_cases",
     "validate_cases",
-    "job_counts",
 ]
 
 
@@ -351,21 +350,3 @@ def validate_cases(config: Mapping, grid_convergence: bool = True) -> None:
             validate_case(copy.deepcopy(case))
         except CaseError as err:
             raise ConfigError(job, str(err)) from err
-
-
-def job_counts(config: Mapping) -> dict[str, int]:
-    """Expected number of jobs per DNS and model rule of the default target ``all``."""
-    n_mach = len(config["mach"])
-    n_in = len(input_labels(config))
-    n_w = len(config["sine"]["omega"])
-    n_man = len(maneuver_names(config))
-    return {
-        "baseflow": n_mach,
-        "pulse": n_in * n_mach,
-        "identify": n_in * n_mach,
-        "rom": n_mach,
-        "sine": n_in * n_mach * n_w,
-        "bode": n_in * n_mach,
-        "maneuver": n_man * n_mach,
-        "maneuver_compare": n_man * n_mach,
-    }

@@ -1,5 +1,6 @@
 """Command line: `flexwing baseflow CASE.yaml --out BASE.nc`, `flexwing dns CASE.yaml --out RUN.nc
---baseflow BASE.nc`, `flexwing steady CASE.yaml --out STEADY.nc` (plate held at constant inputs).
+--baseflow BASE.nc`, `flexwing steady CASE.yaml --out STEADY.nc` (plate held at constant inputs),
+`flexwing check CASE.yaml`, `flexwing config-doc > config/README.md` (the config keys).
 Progress goes to stderr; a bad case fails before any compute, naming the key; a
 diverging run stops with the step, time and location of the failure (exit status 2/3).
 """
@@ -33,11 +34,24 @@ def _parser() -> argparse.ArgumentParser:
         )
     c = sub.add_parser("check", help="validate a case file and print the time-step limits")
     c.add_argument("case")
+    cd = sub.add_parser(
+        "config-doc", help="print the reference of every campaign config key (Markdown)"
+    )
+    cd.add_argument(
+        "--schema",
+        default="workflow/schemas/config.schema.yaml",
+        help="the campaign schema (default: %(default)s, from the repository root)",
+    )
     return p
 
 
 def main(argv=None) -> int:
     args = _parser().parse_args(argv)
+    if args.command == "config-doc":
+        from .config import schema_markdown
+
+        sys.stdout.write(schema_markdown(args.schema))
+        return 0
     from pathlib import Path
 
     from .dns import CaseError, ConvergenceError, DivergenceError, load_case

@@ -25,7 +25,6 @@ __all__ = [
     "RIGID_INPUTS",
     "mode_number",
     "mode_label",
-    "is_input_label",
     "tag",
 ]
 
@@ -41,7 +40,6 @@ NAME_PATTERN = r"[A-Za-z][A-Za-z0-9_-]{0,63}"
 TAG_PATTERN = r"[0-9]+(\.[0-9]+)?"
 
 _MODE = re.compile(MODE_PATTERN)
-_INPUT = re.compile(INPUT_PATTERN)
 
 
 def mode_number(label: str) -> int | None:
@@ -55,10 +53,6 @@ def mode_label(k: int) -> str:
     if int(k) != k or k < 1:
         raise ValueError(f"a mode number is an integer >= 1, got {k!r}")
     return f"mode{int(k)}"
-
-
-def is_input_label(label: str) -> bool:
-    return bool(_INPUT.fullmatch(label))
 
 
 def tag(x: float) -> str:

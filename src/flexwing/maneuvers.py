@@ -31,6 +31,7 @@ __all__ = [
     "linear_ramp",
     "ramp_hold",
     "maneuver_from_dict",
+    "around_corners",
 ]
 
 #: half-width, in units of 1/a, of the zone around a corner where the input changes (eqs. 6-7)
@@ -481,3 +482,13 @@ def maneuver_from_dict(d: dict) -> Maneuver:
         ):
             raise ValueError(f"maneuver kind {kind!r} lacks required key {name!r}")
     return cls(**params)
+
+
+def around_corners(spec: dict, n: int = 2001) -> tuple[np.ndarray, ...]:
+    """(t, W, W_dot, W_ddot) of a ramp-up/hold/ramp-down dict on n points from max(1, t1)
+    before its first corner to as long after its last (the window of paper fig. 1)."""
+    m = maneuver_from_dict(dict(spec))
+    corners = [spec["t1"], spec["t2"], spec["t3"], spec["t4"]]
+    lead = max(1.0, corners[0])
+    t = np.linspace(corners[0] - lead, corners[-1] + lead, n)
+    return (t, *m(t))

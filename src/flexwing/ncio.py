@@ -1,8 +1,8 @@
 """Atomic output files: written to a temporary name in the target's folder, then renamed.
 
 A run killed while writing never leaves a truncated file under the final name (every netCDF
-file and table flexwing writes, and the DNS checkpoints, go through here). This module imports nothing
-of the project.
+file and table flexwing writes, and the DNS checkpoints, go through here). This module imports
+nothing of the project.
 """
 
 from __future__ import annotations

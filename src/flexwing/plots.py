@@ -21,7 +21,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import xarray as xr  # noqa: E402
 
-from .maneuvers import maneuver_from_dict  # noqa: E402
+from .labels import mode_number  # noqa: E402
 
 __all__ = [
     "WIDTH",
@@ -100,13 +100,9 @@ def _label(label: str) -> str:
     return label.replace("mode", "mode ") if label.startswith("mode") else label
 
 
-def _mode(label: str) -> int | None:
-    return int(label[4:]) if label.startswith("mode") and label[4:].isdigit() else None
-
-
 def _math_input(label: str) -> str:
     """'mode3' -> '$\\mathcal{W}_{3}$', 'pitch' -> '$\\alpha$', 'plunge' -> '$h$'."""
-    k = _mode(label)
+    k = mode_number(label)
     if k is not None:
         return rf"$\mathcal{{W}}_{{{k}}}$"
     return {"pitch": r"$\alpha$", "plunge": "$h$"}.get(label, label)
@@ -117,7 +113,7 @@ def wing_shape(x, amplitudes: Mapping[str, float], pitch_axis: float = 0.25):
     x = np.asarray(x, float)
     w = np.zeros_like(x)
     for label, a in amplitudes.items():
-        k = _mode(label)
+        k = mode_number(label)
         if k is not None:
             w += a * np.sin(k * np.pi * x)
         elif label == "pitch":
@@ -130,15 +126,16 @@ def wing_shape(x, amplitudes: Mapping[str, float], pitch_axis: float = 0.25):
 # ------------------------------------------------------------------------------------ fig. 1
 
 
-def fig1_maneuver(maneuver: Mapping):
-    """The ramp-up/hold/ramp-down of eq. 6: W, W_dot, W_ddot normalised, corners marked."""
+def fig1_maneuver(maneuver: Mapping, samples):
+    """The ramp-up/hold/ramp-down of eq. 6: W, W_dot, W_ddot normalised, corners marked.
+
+    ``maneuver``: its ramp_hold dict (with the input ``label``); ``samples``: (t, W, W_dot,
+    W_ddot) of it (:func:`flexwing.maneuvers.around_corners`).
+    """
     spec = {k: v for k, v in maneuver.items() if k != "label"}
     label = str(maneuver.get("label", "mode1"))
-    m = maneuver_from_dict(dict(spec))
     corners = [spec["t1"], spec["t2"], spec["t3"], spec["t4"]]
-    lead = max(1.0, corners[0])
-    t = np.linspace(corners[0] - lead, corners[-1] + lead, 2001)
-    W, Wd, Wdd = m(t)
+    t, W, Wd, Wdd = (np.asarray(x, dtype=float) for x in samples)
     with paper_style():
         fig, axes = plt.subplots(3, 1, figsize=(WIDTH / 2, 3.6), sharex=True)
         series = [
@@ -326,29 +323,15 @@ def fig4_combined_maneuver(comparison: xr.Dataset, shape_times=None, exaggeratio
 # ------------------------------------------------------------------------------------ sweeps
 
 
-def _features(comp: xr.Dataset, fast_window: float, var: str = "cl_dns") -> dict:
-    from .validation import pulse_features
+def pulse_vs_mode(table):
+    """|peak| of the fast lift response and |final| lift per unit W_max against mode number.
 
-    f = pulse_features(comp, fast_window, var)
-    label = _input_of(comp)
-    f["w_final"] = float(comp["W"].sel(input=label).values[-1])
-    return f
-
-
-def pulse_vs_mode(comparisons: Sequence[xr.Dataset], fast_window: float):
-    """|peak| of the fast lift response and |final| lift per unit W_max against mode number."""
-    ks, peak, final, peak_rom, final_rom = [], [], [], [], []
-    for comp in comparisons:
-        k = _mode(_input_of(comp))
-        if k is None:
-            continue
-        f, fr = _features(comp, fast_window), _features(comp, fast_window, "cl_rom")
-        ks.append(k)
-        peak.append(abs(f["peak"] / f["w_final"]))
-        final.append(abs(f["final"] / f["w_final"]))
-        peak_rom.append(abs(fr["peak"] / f["w_final"]))
-        final_rom.append(abs(fr["final"] / f["w_final"]))
-    ks = np.array(ks)
+    ``table``: :func:`flexwing.validation.mode_sweep_table` (columns k, peak, final, peak_rom,
+    final_rom).
+    """
+    ks = np.asarray(table["k"], dtype=int)
+    peak, final = np.asarray(table["peak"]), np.asarray(table["final"])
+    peak_rom, final_rom = np.asarray(table["peak_rom"]), np.asarray(table["final_rom"])
     order = np.argsort(ks)
     with paper_style():
         fig, ax = plt.subplots(figsize=(WIDTH / 2, 2.6))

@@ -29,6 +29,7 @@ from referencing.jsonschema import DRAFT202012
 __all__ = [
     "SchemaError",
     "register",
+    "registered",
     "load_schema",
     "iter_errors",
     "validate",
@@ -50,6 +51,11 @@ class SchemaError(ValueError):
 def register(schema: Mapping) -> None:
     """Make ``schema`` available to ``$ref`` under its ``$id``."""
     _REGISTRY[str(schema["$id"])] = dict(schema)
+
+
+def registered(uri: str) -> dict:
+    """The schema registered under ``uri`` (KeyError if none)."""
+    return _REGISTRY[uri]
 
 
 def load_schema(path: str | Path) -> dict:

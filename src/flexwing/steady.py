@@ -25,6 +25,7 @@ from collections.abc import Mapping, Sequence
 
 from scipy import integrate, special
 
+from .labels import mode_number
 from .validation import grid_convergence, least_squares_law, mixed_order_extrapolation
 
 
@@ -68,8 +69,9 @@ def inviscid_reference(label: str, mach: float) -> float:
     """Thin-airfoil C_L per unit input: per radian for 'pitch', per unit W_k for 'modeK'."""
     if label == "pitch":
         return flat_plate_slope(mach)
-    if label.startswith("mode"):
-        return thin_airfoil_camber_lift(int(label[4:]), mach)
+    k = mode_number(label)
+    if k is not None:
+        return thin_airfoil_camber_lift(k, mach)
     raise ValueError(f"no steady thin-airfoil reference for input {label!r}")
 
 
@@ -236,7 +238,8 @@ def thickness_trend_table(tables, target: float, column: str = "mixed_extrapolat
 def _label_order(label: str):
     if label == "pitch":
         return (0, 0)
-    return (1, int(label[4:])) if label.startswith("mode") else (2, 0)
+    k = mode_number(label)
+    return (1, k) if k is not None else (2, 0)
 
 
 __all__ = [

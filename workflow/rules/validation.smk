@@ -124,7 +124,9 @@ rule grid_convergence:
 
 rule steady_lift:
     input:
-        expand(f"{TAB}/steady_lift_{{study}}.csv", study=config["steady_lift"]["studies"]),
+        expand(
+            f"{TAB}/steady_lift_{{study}}.csv", study=config["steady_lift"]["studies"]
+        ),
 
 
 rule steady_study:

@@ -32,8 +32,8 @@ $defs:
     properties:
       extent: {$ref: "#/$defs/positive", description: "domain side length in chords (x)"}
       extent_y: {$ref: "#/$defs/positive", description: "domain height if not extent"}
-      nx: {type: integer, minimum: 16, maximum: 20000}
-      ny: {type: integer, minimum: 16, maximum: 20000}
+      nx: {type: integer, minimum: 16, maximum: 20000, description: "nodes in x (even keeps mid-chord off a node)"}
+      ny: {type: integer, minimum: 16, maximum: 20000, description: "nodes in y (even keeps the plate plane off a node)"}
       dx_min: {$ref: "#/$defs/positive", description: "minimum spacing near the plate"}
       align_edges:
         type: boolean
@@ -61,7 +61,7 @@ $defs:
           base-flow options of the study's marches, over the campaign's `baseflow` block
         type: object
         propertyNames: {enum: [residual_tol, t_max, check_every, local_time_step]}
-      mach: {type: number, minimum: 0.05, maximum: 0.5, default: 0.2}
+      mach: {type: number, minimum: 0.05, maximum: 0.5, default: 0.2, description: "Mach number of the study's runs"}
       inputs:
         description: >-
           held inputs: pitch in radians, modeK in chords (small enough for the lift to be
@@ -149,11 +149,11 @@ properties:
     properties:
       cfl: {type: number, exclusiveMinimum: 0, maximum: 2, description: "acoustic CFL number"}
       fourier: {type: number, exclusiveMinimum: 0, maximum: 0.52, description: "viscous limit"}
-      filter_sigma: {type: number, minimum: 0, maximum: 1}
+      filter_sigma: {type: number, minimum: 0, maximum: 1, description: "strength of the 6th-order filter applied once per step"}
       sponge_width: {type: number, minimum: 0, description: "far-field sponge, in chords"}
-      sponge_strength: {type: number, minimum: 0}
-      checkpoint_minutes: {$ref: "#/$defs/positive", default: 5.0}
-      progress_seconds: {$ref: "#/$defs/positive", default: 10.0}
+      sponge_strength: {type: number, minimum: 0, description: "far-field sponge relaxation rate (U/c)"}
+      checkpoint_minutes: {$ref: "#/$defs/positive", default: 5.0, description: "wall time between checkpoints of a DNS run (resume after a kill)"}
+      progress_seconds: {$ref: "#/$defs/positive", default: 10.0, description: "wall time between progress lines in a job log"}
 
   baseflow:
     description: steady base flow per Mach number, converged by residual
@@ -161,15 +161,15 @@ properties:
     additionalProperties: false
     default: {}
     properties:
-      residual_tol: {$ref: "#/$defs/positive", default: 1.0e-6}
-      t_max: {$ref: "#/$defs/positive", default: 200.0}
+      residual_tol: {$ref: "#/$defs/positive", default: 1.0e-6, description: "converged when the largest normalised rms of dq/dt is below this"}
+      t_max: {$ref: "#/$defs/positive", default: 200.0, description: "give up (error) if not converged by this time (c/U)"}
       check_every: {$ref: "#/$defs/positive", description: "residual check interval"}
       local_time_step:
         type: boolean
         description: >
           march base flows and steady-lift runs in pseudo-time, each node at its own stable
           step and the body's nodes at the global one (fewer steps, same steady lift to about
-          1e-3; README, "Local time stepping"); unset means false
+          1e-3; docs/dns.md, "Local time stepping"); unset means false
 
   pulse:
     description: identification pulse, the linear ramp of eq. 7 (one DNS per input and Mach)
@@ -180,8 +180,8 @@ properties:
       w_max: {type: number, default: 0.0017453, description: "final deflection W_max"}
       a: {$ref: "#/$defs/positive", default: 100.0, description: "sharpness a of eq. 7"}
       t1: {type: number, minimum: 0, default: 0.05, description: "ramp start; >= 5/a so W_dot(0) ~ 0"}
-      t2: {type: number, minimum: 0, default: 0.06}
-      t_end: {$ref: "#/$defs/positive", default: 30.0}
+      t2: {type: number, minimum: 0, default: 0.06, description: "ramp end"}
+      t_end: {$ref: "#/$defs/positive", default: 30.0, description: "end of the pulse run (c/U): the lift must have settled"}
       dt_output: {$ref: "#/$defs/positive", default: 0.01, description: "output spacing after t_fine"}
       dt_output_fine:
         $ref: "#/$defs/positive"
@@ -202,21 +202,21 @@ properties:
     additionalProperties: false
     default: {}
     properties:
-      amplitude: {type: number, default: 0.0017453}
+      amplitude: {type: number, default: 0.0017453, description: "amplitude of W (chords; radians for pitch)"}
       omega:
         description: reduced frequencies omega c / U
         type: array
         items: {$ref: "#/$defs/positive", maximum: 1000}
         uniqueItems: true
         default: [0.5, 1.0, 2.0, 4.0]
-      settle_time: {type: number, minimum: 0, default: 10.0}
-      fit_periods: {type: integer, minimum: 1, default: 2}
+      settle_time: {type: number, minimum: 0, default: 10.0, description: "time before the fitted periods (c/U)"}
+      fit_periods: {type: integer, minimum: 1, default: 2, description: "whole periods over which magnitude and phase are fitted"}
       ramp_periods:
         description: smooth (C2) start over this many periods (0 for an abrupt start)
         type: number
         minimum: 0
         default: 1.0
-      dt_output: {$ref: "#/$defs/positive", default: 0.005}
+      dt_output: {$ref: "#/$defs/positive", default: 0.005, description: "output spacing of the sine runs"}
 
   maneuvers:
     description: >
@@ -233,11 +233,12 @@ properties:
       additionalProperties: false
       required: [inputs]
       properties:
-        a: {$ref: "#/$defs/positive", default: 11.0}
+        a: {$ref: "#/$defs/positive", default: 11.0, description: "smoothing parameter a of eq. 6 (Eldredge et al.)"}
         corners: {$ref: "#/$defs/corners", default: [1.0, 3.0, 4.0, 6.0]}
-        t_end: {$ref: "#/$defs/positive", default: 10.0}
-        dt_output: {$ref: "#/$defs/positive", default: 0.01}
+        t_end: {$ref: "#/$defs/positive", default: 10.0, description: "end of the maneuver run (c/U)"}
+        dt_output: {$ref: "#/$defs/positive", default: 0.01, description: "output spacing"}
         inputs:
+          description: the inputs moved together (label -> w_max and optional a, corners)
           type: object
           minProperties: 1
           propertyNames: {$ref: "#/$defs/input_label"}
@@ -246,9 +247,9 @@ properties:
             additionalProperties: false
             required: [w_max]
             properties:
-              w_max: {type: number}
-              a: {$ref: "#/$defs/positive"}
-              corners: {$ref: "#/$defs/corners"}
+              w_max: {type: number, description: "hold deflection of this input"}
+              a: {$ref: "#/$defs/positive", description: "this input's a (default the maneuver's)"}
+              corners: {$ref: "#/$defs/corners", description: "this input's corners (default the maneuver's)"}
 
   sysid:
     description: >
@@ -269,21 +270,21 @@ properties:
       dt_era: {$ref: "#/$defs/positive", description: "ERA sampling step (default: the output step)"}
       hankel_size: {type: integer, minimum: 4, description: "sparse Hankel lags"}
       n_dense: {type: integer, minimum: 1, description: "dense lags at the start of the Hankel matrix"}
-      max_order: {type: integer, minimum: 1}
+      max_order: {type: integer, minimum: 1, description: "largest ERA order tried"}
       hsv_tol: {$ref: "#/$defs/positive", description: "hsv / hsv_1 below this is noise"}
       order_penalty: {type: number, minimum: 0, description: "ERA order score: penalty per state (x ln N)"}
       order_tol: {type: number, minimum: 0, description: "ERA order score: relative misfit floor"}
       settle_tol:
         $ref: "#/$defs/positive"
         description: relative lift drift allowed over the tail of the pulse response
-      tail_fraction: {type: number, exclusiveMinimum: 0, maximum: 0.5}
+      tail_fraction: {type: number, exclusiveMinimum: 0, maximum: 0.5, description: "share of the record whose mean lift gives C_W"}
       added_mass:
         description: '"auto" (keep C_Wddot only if it helps), "zero", "fit" or a fixed value'
         oneOf:
           - {type: string, enum: [auto, zero, fit]}
           - {type: number}
-      added_mass_tol: {$ref: "#/$defs/positive"}
-      max_era_samples: {type: integer, minimum: 100}
+      added_mass_tol: {$ref: "#/$defs/positive", description: "relative misfit gain needed to keep C_Wddot (auto)"}
+      max_era_samples: {type: integer, minimum: 100, description: "most samples of the ERA record (its step grows to fit)"}
       min_pulse_samples: {type: integer, minimum: 1, description: "output samples above half the W_dot peak"}
       noise_snr: {$ref: "#/$defs/positive", description: "ERA record ends where block means sink below this many standard errors"}
       drop_tol: {type: number, minimum: 0, description: "share of the response an unstable/unresolved mode may carry and be dropped"}
@@ -306,12 +307,13 @@ properties:
     additionalProperties: false
     default: {}
     properties:
-      pulse_error_max: {$ref: "#/$defs/positive", default: 0.01}
-      bode_magnitude_rel_max: {$ref: "#/$defs/positive", default: 0.10}
-      bode_phase_deg_max: {$ref: "#/$defs/positive", default: 10.0}
-      maneuver_error_max: {$ref: "#/$defs/positive", default: 0.10}
+      pulse_error_max: {$ref: "#/$defs/positive", default: 0.01, description: "pulse reproduction error e (relative L2)"}
+      bode_magnitude_rel_max: {$ref: "#/$defs/positive", default: 0.10, description: "model/DNS magnitude error at the sine frequencies"}
+      bode_phase_deg_max: {$ref: "#/$defs/positive", default: 10.0, description: "model - DNS phase error (degrees)"}
+      maneuver_error_max: {$ref: "#/$defs/positive", default: 0.10, description: "combined-maneuver error e (relative L2)"}
 
   figures:
+    description: figures of the default target (paper figs. 1-4 and the sweeps)
     type: object
     additionalProperties: false
     default: {}
@@ -334,7 +336,7 @@ properties:
         type: [array, "null"]
         items: {type: number, minimum: 0}
         default: null
-      dpi: {type: integer, minimum: 50, maximum: 1200, default: 200}
+      dpi: {type: integer, minimum: 50, maximum: 1200, default: 200, description: "resolution of the PNG figures"}
 
   resources:
     description: threads, memory and run time requested per DNS job
@@ -342,14 +344,14 @@ properties:
     additionalProperties: false
     default: {}
     properties:
-      dns_threads: {type: integer, minimum: 1, default: 1}
+      dns_threads: {type: integer, minimum: 1, default: 1, description: "threads of a forced DNS job (pulse, sine, maneuver, grid and steady runs)"}
       baseflow_threads:
         type: integer
         minimum: 1
         default: 2
         description: threads of a base-flow job (it runs before the forced jobs can start)
-      dns_mem_mb: {type: integer, minimum: 100, default: 2000}
-      dns_runtime_min: {type: integer, minimum: 1, default: 120}
+      dns_mem_mb: {type: integer, minimum: 100, default: 2000, description: "memory requested per DNS job (MB)"}
+      dns_runtime_min: {type: integer, minimum: 1, default: 120, description: "run time requested per DNS job (minutes; schedulers)"}
 
   grid_convergence:
     description: >
@@ -359,9 +361,10 @@ properties:
     additionalProperties: false
     default: {}
     properties:
-      input: {$ref: "#/$defs/input_label", default: mode1}
-      mach: {type: number, minimum: 0.05, maximum: 0.5, default: 0.2}
+      input: {$ref: "#/$defs/input_label", default: mode1, description: "the input whose pulse is run"}
+      mach: {type: number, minimum: 0.05, maximum: 0.5, default: 0.2, description: "Mach number of the grid study"}
       grids:
+        description: "grids of the study, coarsest first (each over the campaign's grid block)"
         type: object
         minProperties: 3
         propertyNames: {$ref: "#/$defs/name"}
@@ -381,6 +384,7 @@ properties:
     default: {}
     properties:
       studies:
+        description: the studies the target builds (names of config/studies/*.yaml)
         type: array
         minItems: 1
         uniqueItems: true
@@ -411,6 +415,7 @@ properties:
     default: {}
     properties:
       studies:
+        description: the studies fitted (at least two thicknesses; built in the same DAG)
         type: array
         minItems: 2
         uniqueItems: true

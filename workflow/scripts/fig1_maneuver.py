@@ -4,10 +4,13 @@ from _common import logged
 
 
 def main(snakemake):
+    from flexwing.maneuvers import around_corners
     from flexwing.plots import fig1_maneuver, save_figure
 
     with logged(snakemake.log[0]):
-        fig = fig1_maneuver(dict(snakemake.params.maneuver))
+        maneuver = dict(snakemake.params.maneuver)
+        samples = around_corners({k: v for k, v in maneuver.items() if k != "label"})
+        fig = fig1_maneuver(maneuver, samples)
         save_figure(fig, snakemake.output.png, snakemake.output.pdf, dpi=snakemake.params.dpi)
 
 

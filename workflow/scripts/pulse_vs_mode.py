@@ -7,9 +7,12 @@ from flexwing.results import open_all
 
 def main(snakemake):
     from flexwing.plots import pulse_vs_mode, save_figure
+    from flexwing.validation import mode_sweep_table
 
     with logged(snakemake.log[0]):
-        fig = pulse_vs_mode(open_all(snakemake.input.pulses), snakemake.params.fast_window)
+        table = mode_sweep_table(open_all(snakemake.input.pulses), snakemake.params.fast_window)
+        print(table.to_string())
+        fig = pulse_vs_mode(table)
         save_figure(fig, snakemake.output.png, snakemake.output.pdf, dpi=snakemake.params.dpi)
 
 

@@ -32,15 +32,14 @@ coordinates (s, n) is n = sum_k W_k sin(k pi s), s in [0, c]; the body frame pit
 from __future__ import annotations
 
 import math
-import re
 from dataclasses import dataclass, field
 
 import numpy as np
 from numba import njit, prange
 
-PLATE, CYLINDER = 0.0, 1.0
+from ..labels import RIGID_INPUTS, mode_number
 
-MODE_LABEL = re.compile(r"^mode([1-9][0-9]*)$")
+PLATE, CYLINDER = 0.0, 1.0
 
 
 def mu0_kernel(d: np.ndarray, eps: float) -> np.ndarray:
@@ -107,10 +106,10 @@ class PlateBody:
         self.chord = float(chord)
         self.modes = []
         for label in self.inputs:
-            m = MODE_LABEL.match(label)
-            if m:
-                self.modes.append((label, int(m.group(1))))
-            elif label not in ("pitch", "plunge"):
+            k = mode_number(label)
+            if k is not None:
+                self.modes.append((label, k))
+            elif label not in RIGID_INPUTS:
                 raise ValueError(f"unknown input label {label!r} (modeK, pitch, plunge)")
 
     def kinematics(self, t: float) -> Kinematics:
@@ -177,7 +176,8 @@ class PlateBody:
 
 
 class CylinderBody:
-    """Fixed circular cylinder (validation case)."""
+    """Fixed circular cylinder: the BDIM's validation body (Re = 100 shedding against the
+    literature's Strouhal number, drag and lift amplitude, tests/test_dns_physics.py)."""
 
     def __init__(self, *, radius: float, eps: float, centre=(0.0, 0.0), order=1):
         self.radius = float(radius)

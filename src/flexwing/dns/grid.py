@@ -236,15 +236,9 @@ def _plate_y(extent_y: float, ny: int, dx_min: float) -> np.ndarray:
 
 
 def uniform_grid(*, x0: float, x1: float, nx: int, y0: float, y1: float, ny: int) -> Grid:
+    """A uniform grid: the verification grid of the kernels (manufactured solutions, the
+    convected vortex, acoustics), where the stretching must not enter the error."""
     return grid_from_coordinates(np.linspace(x0, x1, nx), np.linspace(y0, y1, ny))
-
-
-def stretched_box_grid(*, extent: float, nx: int, ny: int, dx_min: float, centre=(0.0, 0.0)):
-    """Grid refined toward a single point (used for the cylinder validation case)."""
-    cx, cy = centre
-    x = _symmetrise(stretched_coordinates(cx - extent / 2, cx + extent / 2, nx, [cx], dx_min), cx)
-    y = _symmetrise(stretched_coordinates(cy - extent / 2, cy + extent / 2, ny, [cy], dx_min), cy)
-    return grid_from_coordinates(x, y)
 
 
 def cells_from_plane(grid: Grid, y: float) -> float:
@@ -264,7 +258,7 @@ def dx_min_placing_surface(
     """The dx_min with which the plate's surface y = half_thickness lies exactly `cells` cells
     from the plane (`cells_from_plane`); with even ny and integer `cells` it lies half-way
     between two nodes.  A grid family of fixed thickness built this way sees the surfaces at
-    the same sub-cell position on every grid (config/steady_consistent.yaml)."""
+    the same sub-cell position on every grid (config/studies/consistent.yaml)."""
 
     ey = extent if extent_y is None else extent_y
 

@@ -36,6 +36,7 @@ from .io import (
     save_checkpoint,
 )
 from .setup import build_solver
+from .solver import DivergenceError
 
 BASEFLOW_SECTIONS = ("flow", "grid", "numerics")
 
@@ -413,8 +414,6 @@ def run_forced(case: dict, out, baseflow, *, log=None, checkpoint_path=None):
             cl[k], cd[k] = cl_k - cl_base, cd_k - cd_base
             mb[k] = np.array(solver.momentum_balance()) - mb_base
             if not (math.isfinite(cl[k]) and math.isfinite(cd[k])):
-                from .solver import DivergenceError
-
                 raise DivergenceError(solver.describe_failure("non-finite lift"))
             while snap_times and snap_times[0] <= solver.t + 1e-12:
                 snap_times.pop(0)

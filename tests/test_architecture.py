@@ -1,0 +1,170 @@
+"""The package's import graph (docs/architecture.md): arrows run one way, nothing imports
+Snakemake, and no function hides an import of a project module (the CLI excepted)."""
+
+from __future__ import annotations
+
+import ast
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+SRC = ROOT / "src" / "flexwing"
+
+
+def _module_name(path: Path) -> str:
+    rel = path.relative_to(SRC.parent).with_suffix("")
+    parts = list(rel.parts)
+    if parts[-1] == "__init__":
+        parts = parts[:-1]
+    return ".".join(parts)
+
+
+def _resolve(module: str, node: ast.ImportFrom, is_package: bool) -> str:
+    if node.level == 0:
+        return node.module or ""
+    base = module.split(".") if is_package else module.split(".")[:-1]
+    base = base[: len(base) - (node.level - 1)]
+    return ".".join(base + ([node.module] if node.module else []))
+
+
+def imports() -> dict[str, list[tuple[str, bool]]]:
+    """module -> [(imported module, at function level?)] for every module of flexwing."""
+    out = {}
+    for path in sorted(SRC.rglob("*.py")):
+        module = _module_name(path)
+        tree = ast.parse(path.read_text())
+        found = []
+        funcs = [n for n in ast.walk(tree) if isinstance(n, ast.FunctionDef | ast.AsyncFunctionDef)]
+        inner = {id(n) for f in funcs for n in ast.walk(f) if n is not f}
+        for node in ast.walk(tree):
+            nested = id(node) in inner
+            if isinstance(node, ast.Import):
+                found += [(a.name, nested) for a in node.names]
+            elif isinstance(node, ast.ImportFrom):
+                target = _resolve(module, node, path.name == "__init__.py")
+                found.append((target, nested))
+                # `from . import x` / `from .pkg import mod`: the submodules themselves
+                for a in node.names:
+                    sub = f"{target}.{a.name}"
+                    if (SRC.parent / (sub.replace(".", "/") + ".py")).exists():
+                        found.append((sub, nested))
+        out[module] = found
+    return out
+
+
+IMPORTS = imports()
+
+
+def project(names) -> set[str]:
+    return {n for n, _ in names if n == "flexwing" or n.startswith("flexwing.")}
+
+
+def reaches(module: str) -> set[str]:
+    """Every project module `module` imports, directly or through others."""
+    seen, todo = set(), [module]
+    while todo:
+        m = todo.pop()
+        for n in project(IMPORTS.get(m, [])):
+            if n not in seen:
+                seen.add(n)
+                todo.append(n)
+    return seen
+
+
+def _under(names, *prefixes) -> set[str]:
+    return {n for n in names if any(n == p or n.startswith(p + ".") for p in prefixes)}
+
+
+def test_the_graph_is_read():
+    """The reader sees the package (a test that finds nothing would pass anything)."""
+    assert {"flexwing.dns.solver", "flexwing.sysid", "flexwing.rom", "flexwing.cli"} <= set(IMPORTS)
+    assert "flexwing.dns.kernels" in reaches("flexwing.dns.solver")
+    assert "flexwing.rom" in reaches("flexwing.sysid")
+
+
+@pytest.mark.parametrize(
+    "module, forbidden",
+    [
+        (
+            "flexwing.maneuvers",
+            ["flexwing.dns", "flexwing.sysid", "flexwing.rom", "flexwing.config"],
+        ),
+        ("flexwing.labels", ["flexwing.dns", "flexwing.maneuvers", "flexwing.rom"]),
+        ("flexwing.schema", ["flexwing.dns", "flexwing.config", "flexwing.labels"]),
+        ("flexwing.ncio", ["flexwing.dns", "flexwing.rom"]),
+        ("flexwing.model", ["flexwing.rom", "flexwing.sysid", "flexwing.dns"]),
+        ("flexwing.lti", ["flexwing.rom", "flexwing.sysid", "flexwing.model", "flexwing.dns"]),
+        ("flexwing.rom", ["flexwing.sysid", "flexwing.dns", "flexwing.validation"]),
+        ("flexwing.sysid", ["flexwing.dns", "flexwing.validation", "flexwing.plots"]),
+        ("flexwing.control", ["flexwing.sysid", "flexwing.dns", "flexwing.plots"]),
+        ("flexwing.validation", ["flexwing.sysid", "flexwing.dns", "flexwing.plots"]),
+        (
+            "flexwing.plots",
+            ["flexwing.dns", "flexwing.sysid", "flexwing.rom", "flexwing.validation"],
+        ),
+        ("flexwing.config", ["flexwing.rom", "flexwing.sysid", "flexwing.plots"]),
+    ],
+)
+def test_arrows_run_one_way(module, forbidden):
+    bad = _under(reaches(module), *forbidden)
+    assert not bad, f"{module} reaches {sorted(bad)}"
+
+
+def test_maneuvers_import_nothing_of_the_project():
+    assert reaches("flexwing.maneuvers") == set()
+
+
+def test_the_dns_never_imports_identification_models_plots_or_control():
+    forbidden = ("flexwing.sysid", "flexwing.rom", "flexwing.model", "flexwing.lti",
+                 "flexwing.plots", "flexwing.control", "flexwing.validation", "flexwing.config",
+                 "flexwing.cases")  # fmt: skip
+    for module in IMPORTS:
+        if module.startswith("flexwing.dns"):
+            bad = _under(reaches(module), *forbidden)
+            assert not bad, f"{module} reaches {sorted(bad)}"
+
+
+def test_nothing_imports_snakemake():
+    for module, names in IMPORTS.items():
+        assert not [n for n, _ in names if n.split(".")[0] == "snakemake"], module
+
+
+def test_no_function_level_import_of_a_project_module_outside_the_cli():
+    for module, names in IMPORTS.items():
+        if module == "flexwing.cli":
+            continue
+        hidden = sorted({n for n, nested in names if nested} & project(names))
+        assert not hidden, f"{module} imports {hidden} inside a function"
+
+
+def test_every_module_imports_with_snakemake_blocked():
+    """`import flexwing` (and every module) works where Snakemake cannot be imported."""
+    modules = sorted(IMPORTS)
+    code = (
+        "import sys\n"
+        "class Block:\n"
+        "    def find_spec(self, name, path=None, target=None):\n"
+        "        if name.split('.')[0] == 'snakemake':\n"
+        "            raise ImportError('snakemake is blocked')\n"
+        "sys.meta_path.insert(0, Block())\n"
+        "import importlib\n"
+        f"for m in {modules!r}:\n"
+        "    importlib.import_module(m)\n"
+        "print('imported', len(sys.modules))\n"
+    )
+    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert proc.returncode == 0, proc.stderr
+    assert "imported" in proc.stdout
+
+
+def test_config_readme_is_generated_from_the_schema():
+    """config/README.md says what every key does: the schema's descriptions, regenerated by
+    `flexwing config-doc > config/README.md` whenever the schema changes."""
+    from flexwing.config import schema_markdown
+
+    text = schema_markdown(ROOT / "workflow" / "schemas" / "config.schema.yaml")
+    assert (ROOT / "config" / "README.md").read_text() == text
+    assert "`studies.<name>.grids`" in text and "`body.thickness`" in text
