@@ -7,9 +7,9 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from flexwing import rom
+from flexwing import lti, rom
 from flexwing.maneuvers import LinearRamp, RampHold, Sinusoid
-from flexwing.sysid import PulseModel
+from flexwing.model import PulseModel
 
 
 def make_model(label, poles, seed, C_Wddot=0.0):
@@ -52,10 +52,10 @@ def test_lsim_foh_exact_for_piecewise_linear_input():
             [np.linspace(0, 1, 101), 1 + np.cumsum(rng.uniform(0, 0.05, 60)), np.linspace(4, 6, 41)]
         )
     )
-    x = rom.lsim_foh(np.array([[-2.0]]), np.array([[1.0]]), t, t[None, :])
+    x = lti.lsim_foh(np.array([[-2.0]]), np.array([[1.0]]), t, t[None, :])
     np.testing.assert_allclose(x[0], t / 2 - 0.25 + np.exp(-2 * t) / 4, rtol=1e-12, atol=1e-14)
     # a defective A (double integrator) takes the matrix-exponential path: x0 = t^2/2
-    x = rom.lsim_foh(
+    x = lti.lsim_foh(
         np.array([[0.0, 1.0], [0.0, 0.0]]), np.array([[0.0], [1.0]]), t, np.ones((1, t.size))
     )
     np.testing.assert_allclose(x[0], t**2 / 2, rtol=1e-12, atol=1e-14)

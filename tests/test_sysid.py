@@ -8,7 +8,8 @@ from conftest import compressible_truth, pitch_truth, theodorsen_c
 
 from flexwing import rom
 from flexwing.maneuvers import LinearRamp, RampHold, Sinusoid
-from flexwing.sysid import PulseModel, era, identify_pulse
+from flexwing.model import PulseModel
+from flexwing.sysid import era, identify_pulse
 
 OMEGA = np.logspace(-2, np.log10(30), 80)  # 0.01 < omega < 30 (c/U units)
 MACH = 0.2

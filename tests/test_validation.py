@@ -13,9 +13,9 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from flexwing import rom, validation
+from flexwing import lti, rom, validation
 from flexwing.maneuvers import maneuver_from_dict
-from flexwing.sysid import PulseModel
+from flexwing.model import PulseModel
 
 
 def fixture_model(label="mode1", C_W=2.0, C_Wdot=0.5, pole=-0.5, mach=0.2) -> PulseModel:
@@ -69,9 +69,9 @@ def sine_spec(omega, amplitude=0.002, ramp_periods=1.0):
 
 
 def test_wrap_phase():
-    assert validation.wrap_phase(190.0) == pytest.approx(-170.0)
-    assert validation.wrap_phase(-180.0) == 180.0
-    assert np.allclose(validation.wrap_phase([359.0, -361.0]), [-1.0, -1.0])
+    assert lti.wrap_degrees(190.0) == pytest.approx(-170.0)
+    assert lti.wrap_degrees(-180.0) == 180.0
+    assert np.allclose(lti.wrap_degrees([359.0, -361.0]), [-1.0, -1.0])
 
 
 def test_harmonic_fit_recovers_amplitude_phase_offset_and_drift():
@@ -103,7 +103,7 @@ def test_sine_response_matches_the_model_frequency_response(omega):
     r = validation.sine_response(ds, omega, fit_periods=2)
     mag, phase = rom.frequency_response(model, [omega], wrt="W_ddot")
     assert r["magnitude"] == pytest.approx(mag[0], rel=1e-4)
-    assert validation.wrap_phase(r["phase_deg"] - phase[0]) == pytest.approx(0.0, abs=0.01)
+    assert lti.wrap_degrees(r["phase_deg"] - phase[0]) == pytest.approx(0.0, abs=0.01)
     mag_w, _ = rom.frequency_response(model, [omega], wrt="W")
     assert abs(r["H_W"]) == pytest.approx(mag_w[0], rel=1e-4)
 

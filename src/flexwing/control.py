@@ -11,8 +11,8 @@ from __future__ import annotations
 import numpy as np
 import scipy.linalg as sla
 
+from .model import PulseModel
 from .rom import Rom, frequency_response
-from .sysid import PulseModel
 
 __all__ = ["control_facts", "transmission_zeros"]
 

@@ -1,6 +1,6 @@
 """Reduced-order lift models (paper eq. 5): superposition, simulation, frequency response, I/O.
 
-A single-input model is a :class:`flexwing.sysid.PulseModel`: transient (A, B, C) driven by
+A single-input model is a :class:`flexwing.model.PulseModel`: transient (A, B, C) driven by
 W_ddot plus C_W, C_Wdot, C_Wddot. :func:`combine` stacks several into a :class:`Rom` (states
 stacked, outputs summed: the paper's "simple superimposition").
 """
@@ -18,9 +18,12 @@ from typing import Any
 import control
 import numpy as np
 import xarray as xr
+from scipy.linalg import block_diag
 
+from .lti import lsim_foh, wrap_degrees
 from .maneuvers import Maneuver
-from .sysid import PulseModel
+from .model import PulseModel
+from .provenance import provenance_attrs
 
 __all__ = [
     "Rom",
@@ -32,102 +35,7 @@ __all__ = [
     "relative_l2_error",
     "bode_error",
     "response_dataset",
-    "lsim_foh",
 ]
-
-
-# --------------------------------------------------------------------------- LTI integration
-def _phi12(z: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """phi1 = (e^z - 1)/z and phi2 = (e^z - 1 - z)/z^2, accurate for small |z|."""
-    z = np.asarray(z, dtype=complex)
-    small = np.abs(z) < 1e-2
-    zs = np.where(small, 0.0, z)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        p1 = np.where(small, 0, np.expm1(zs) / np.where(small, 1, zs))
-        p2 = np.where(small, 0, (np.expm1(zs) - zs) / np.where(small, 1, zs) ** 2)
-    s1 = 1 + z / 2 + z**2 / 6 + z**3 / 24 + z**4 / 120 + z**5 / 720
-    s2 = 0.5 + z / 6 + z**2 / 24 + z**3 / 120 + z**4 / 720 + z**5 / 5040
-    return np.where(small, s1, p1), np.where(small, s2, p2)
-
-
-MIN_RUN = 16  # shortest run of equal steps integrated by lfilter
-
-
-def _segments(t: np.ndarray, rtol: float = 1e-6) -> list[tuple[int, int, float]]:
-    """Split a grid into runs of equal steps (first index, last index, mean step); runs of
-    shorter than MIN_RUN are merged into irregular stretches with step NaN (done step by step)."""
-    d = np.diff(t)
-    if d.size == 0:
-        return []
-    brk = np.flatnonzero(np.abs(np.diff(d)) > rtol * d[:-1]) + 1  # step k differs from k-1
-    starts = np.concatenate([[0], brk])
-    ends = np.concatenate([brk, [d.size]])
-    out: list[tuple[int, int, float]] = []
-    for i, j in zip(starts, ends, strict=True):
-        if j - i >= MIN_RUN:
-            out.append((int(i), int(j), float((t[j] - t[i]) / (j - i))))
-        elif out and np.isnan(out[-1][2]):
-            out[-1] = (out[-1][0], int(j), np.nan)  # extend the irregular stretch
-        else:
-            out.append((int(i), int(j), np.nan))
-    return out
-
-
-def lsim_foh(A: np.ndarray, B: np.ndarray, t: np.ndarray, u: np.ndarray) -> np.ndarray:
-    """States of x' = A x + B u from x(t0) = 0, u linear between samples (first-order hold).
-
-    Exact for piecewise-linear u on any grid (processed as uniform runs); modal recursion
-    (scipy lfilter) when A is well diagonalizable, else a step-by-step matrix-exponential loop.
-    u has shape (n_inputs, n_t); returns x of shape (n_states, n_t).
-    """
-    from scipy import linalg as sla
-    from scipy.signal import lfilter
-
-    A = np.atleast_2d(np.asarray(A, dtype=float))
-    B = np.asarray(B, dtype=float).reshape(A.shape[0], -1)
-    u = np.atleast_2d(np.asarray(u, dtype=float))
-    t = np.asarray(t, dtype=float)
-    n, nt = A.shape[0], t.size
-    x = np.zeros((n, nt))
-    if n == 0 or nt < 2:
-        return x
-    lam, V = np.linalg.eig(A)
-    if np.linalg.cond(V) < 1e8:
-        F = np.linalg.solve(V, B.astype(complex)) @ u  # modal forcing (n, nt)
-        z = np.zeros((n, nt), dtype=complex)
-        for i0, i1, h in _segments(t):
-            if not np.isnan(h):  # long uniform run: one recursion per mode in C (lfilter)
-                p1, p2 = _phi12(lam * h)
-                e = np.exp(lam * h)
-                g0, g1 = h * (p1 - p2), h * p2
-                for k in range(n):
-                    g = g0[k] * F[k, i0:i1] + g1[k] * F[k, i0 + 1 : i1 + 1]
-                    zi = [e[k] * z[k, i0]]
-                    z[k, i0 + 1 : i1 + 1] = lfilter([1.0], [1.0, -e[k]], g, zi=zi)[0]
-            else:  # irregular steps: per-step coefficients, recursion vectorized over modes
-                hs = np.diff(t[i0 : i1 + 1])
-                zl = lam[:, None] * hs[None, :]
-                p1, p2 = _phi12(zl)
-                e = np.exp(zl)
-                g = hs * (p1 - p2) * F[:, i0:i1] + hs * p2 * F[:, i0 + 1 : i1 + 1]
-                for k in range(i1 - i0):
-                    z[:, i0 + k + 1] = e[:, k] * z[:, i0 + k] + g[:, k]
-        return np.real(V @ z)
-    m = B.shape[1]
-
-    def foh(h):
-        M = np.zeros((n + 2 * m, n + 2 * m))
-        M[:n, :n], M[:n, n : n + m] = A * h, B * h
-        M[n : n + m, n + m :] = np.eye(m)
-        E = sla.expm(M)
-        return E[:n, :n], E[:n, n : n + m], E[:n, n + m :]
-
-    for i0, i1, h in _segments(t):
-        coef = None if np.isnan(h) else foh(h)
-        for k in range(i0, i1):
-            Phi, G1, G2 = coef if coef is not None else foh(t[k + 1] - t[k])
-            x[:, k + 1] = Phi @ x[:, k] + (G1 - G2) @ u[:, k] + G2 @ u[:, k + 1]
-    return x
 
 
 # --------------------------------------------------------------------------- combined model
@@ -179,8 +87,6 @@ class Rom:
 
 
 def _blkdiag(mats):
-    from scipy.linalg import block_diag
-
     return block_diag(*mats)
 
 
@@ -296,11 +202,6 @@ def simulate(model, t, inputs: Mapping[str, Any] | Maneuver | tuple) -> np.ndarr
 
 
 # --------------------------------------------------------------------------- frequency response
-def _wrap_deg(p):
-    """Wrap degrees to (-180, 180]."""
-    return 180.0 - np.mod(180.0 - np.asarray(p, dtype=float), 360.0)
-
-
 def _h_wddot(model, s: np.ndarray) -> np.ndarray:
     """Transfer function W_ddot -> C_L at complex s (per input for a Rom / StateSpace)."""
     if isinstance(model, PulseModel):
@@ -338,7 +239,7 @@ def frequency_response(model, omega, wrt: str = "W", *, unwrap: bool = False):
     elif wrt != "W_ddot":
         raise ValueError(f"wrt must be 'W' or 'W_ddot', got {wrt!r}")
     ph = np.angle(H, deg=True)
-    ph = np.rad2deg(np.unwrap(np.deg2rad(ph), axis=-1)) if unwrap else _wrap_deg(ph)
+    ph = np.rad2deg(np.unwrap(np.deg2rad(ph), axis=-1)) if unwrap else wrap_degrees(ph)
     return np.abs(H), ph
 
 
@@ -358,7 +259,7 @@ def relative_l2_error(cl_ref, cl_model) -> float:
 def bode_error(mag_dns, phase_dns, mag_rom, phase_rom):
     """(magnitude ratio rom/dns, phase difference rom - dns in degrees wrapped to (-180, 180])."""
     ratio = np.asarray(mag_rom, dtype=float) / np.asarray(mag_dns, dtype=float)
-    dphi = _wrap_deg(np.asarray(phase_rom, dtype=float) - np.asarray(phase_dns, dtype=float))
+    dphi = wrap_degrees(np.asarray(phase_rom, dtype=float) - np.asarray(phase_dns, dtype=float))
     return ratio, dphi
 
 
@@ -426,8 +327,6 @@ def _model_from(ds: xr.Dataset, p: str, attrs: Mapping[str, str]) -> PulseModel:
 
 def save_model(model: PulseModel | Rom, path) -> Path:
     """Write a PulseModel or Rom to netCDF (via a temporary file and os.replace)."""
-    from .provenance import provenance_attrs
-
     models = model.models if isinstance(model, Rom) else [model]
     if not all(isinstance(m, PulseModel) for m in models):
         raise ValueError(f"cannot save a {type(model).__name__}")

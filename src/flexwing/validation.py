@@ -26,10 +26,10 @@ import numpy as np
 import xarray as xr
 from scipy.optimize import brentq
 
+from .lti import wrap_degrees
 from .provenance import provenance_attrs
 
 __all__ = [
-    "wrap_phase",
     "fit_window",
     "harmonic_fit",
     "sine_response",
@@ -43,13 +43,6 @@ __all__ = [
     "least_squares_law",
     "mixed_order_extrapolation",
 ]
-
-
-def wrap_phase(deg):
-    """Phase in degrees wrapped to (-180, 180]."""
-    w = np.mod(np.asarray(deg, dtype=float) + 180.0, 360.0) - 180.0
-    w = np.where(w == -180.0, 180.0, w)
-    return w if w.ndim else float(w)
 
 
 def fit_window(t_end: float, omega: float, n_periods: int) -> tuple[float, float]:
@@ -204,7 +197,7 @@ def bode_dataset(
         )
         out["phase_error"] = (
             "omega",
-            wrap_phase(out["dns_phase"].values - phase),
+            wrap_degrees(out["dns_phase"].values - phase),
             {"long_name": "DNS phase - model phase, wrapped", "units": "degree"},
         )
         lo, hi = np.log10(om.min()) - 0.5, np.log10(om.max()) + 0.5

@@ -17,6 +17,7 @@ __all__ = [
     "fit_output",
     "fit_weights",
     "trapezoid_weights",
+    "is_number",
 ]
 
 
@@ -193,14 +194,14 @@ def fit_output(
     "zero" forces C_Wddot = 0; "fit" always keeps it; a number fixes it.
     Returns (Ct, D_t, C_Wddot, diagnostics).
     """
-    if not (added_mass in ("auto", "zero", "fit") or _is_number(added_mass)):
+    if not (added_mass in ("auto", "zero", "fit") or is_number(added_mass)):
         raise ValueError(
             f"added_mass must be 'auto', 'zero', 'fit' or a number, got {added_mass!r}"
         )
     X = np.atleast_2d(X)
     r = X.shape[0]
     w = fit_weights(t, resid, window)
-    fixed = float(added_mass) if _is_number(added_mass) else 0.0
+    fixed = float(added_mass) if is_number(added_mass) else 0.0
     rw = (resid - fixed * W_ddot) * w
     cols = np.vstack([X, W_dot[None, :], W_ddot[None, :]]) * w[None, :]
     scale = np.linalg.norm(cols, axis=1)
@@ -224,7 +225,7 @@ def fit_output(
         "window_residual_with_added_mass": res2,
         "added_mass_fit": float(c2[-1]),
     }
-    if _is_number(added_mass):
+    if is_number(added_mass):
         diag["added_mass_choice"] = "fixed"
         keep = False
     else:
@@ -241,5 +242,6 @@ def fit_output(
     return c[:r], float(c[r]), float(c[r + 1]) if keep else fixed, diag
 
 
-def _is_number(x) -> bool:
+def is_number(x) -> bool:
+    """Whether an option is a number (int or float, not bool): ``added_mass`` fixes C_Wddot."""
     return isinstance(x, int | float) and not isinstance(x, bool)

@@ -20,6 +20,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import least_squares
 
+from ..lti import lsim_foh
 from . import coefficients, era
 
 __all__ = ["RefineResult", "modal_states", "refine_poles"]
@@ -27,8 +28,6 @@ __all__ = ["RefineResult", "modal_states", "refine_poles"]
 
 def modal_states(lam: np.ndarray, t: np.ndarray, u: np.ndarray):
     """States of the real modal realization of poles ``lam`` (unit residues) driven by u."""
-    from ..rom import lsim_foh
-
     A, B, _ = era.real_modal_realization(lam, np.ones_like(lam))
     return lsim_foh(A, B, t, u[None, :]), A, B
 
@@ -109,8 +108,6 @@ def refine_poles(
     def jac(p):
         """Kaufman's variable-projection Jacobian P_perp (dM/dp) c, dX/dp from the same modal
         filters driven by the states (Z' = A Z + X for a decay rate, J X for a frequency)."""
-        from ..rom import lsim_foh
-
         lam, X, A, M, cs, c, scale = parts(p)
         n = X.shape[0]
         Z = lsim_foh(A, np.eye(n), t, X)

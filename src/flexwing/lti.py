@@ -1,0 +1,121 @@
+"""Linear time-invariant pieces shared by identification, simulation and validation.
+
+- :func:`lsim_foh`: states of x' = A x + B u from rest, u linear between samples (first-order
+  hold), exact on any grid.
+- :func:`wrap_degrees`: the one phase wrap of the project, degrees to (-180, 180].
+
+This module imports nothing of the project.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy import linalg as sla
+from scipy.signal import lfilter
+
+__all__ = ["MIN_RUN", "lsim_foh", "wrap_degrees"]
+
+
+# --------------------------------------------------------------------------- LTI integration
+def _phi12(z: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """phi1 = (e^z - 1)/z and phi2 = (e^z - 1 - z)/z^2, accurate for small |z|."""
+    z = np.asarray(z, dtype=complex)
+    small = np.abs(z) < 1e-2
+    zs = np.where(small, 0.0, z)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        p1 = np.where(small, 0, np.expm1(zs) / np.where(small, 1, zs))
+        p2 = np.where(small, 0, (np.expm1(zs) - zs) / np.where(small, 1, zs) ** 2)
+    s1 = 1 + z / 2 + z**2 / 6 + z**3 / 24 + z**4 / 120 + z**5 / 720
+    s2 = 0.5 + z / 6 + z**2 / 24 + z**3 / 120 + z**4 / 720 + z**5 / 5040
+    return np.where(small, s1, p1), np.where(small, s2, p2)
+
+
+MIN_RUN = 16  # shortest run of equal steps integrated by lfilter
+
+
+def _segments(t: np.ndarray, rtol: float = 1e-6) -> list[tuple[int, int, float]]:
+    """Split a grid into runs of equal steps (first index, last index, mean step); runs of
+    shorter than MIN_RUN are merged into irregular stretches with step NaN (done step by step)."""
+    d = np.diff(t)
+    if d.size == 0:
+        return []
+    brk = np.flatnonzero(np.abs(np.diff(d)) > rtol * d[:-1]) + 1  # step k differs from k-1
+    starts = np.concatenate([[0], brk])
+    ends = np.concatenate([brk, [d.size]])
+    out: list[tuple[int, int, float]] = []
+    for i, j in zip(starts, ends, strict=True):
+        if j - i >= MIN_RUN:
+            out.append((int(i), int(j), float((t[j] - t[i]) / (j - i))))
+        elif out and np.isnan(out[-1][2]):
+            out[-1] = (out[-1][0], int(j), np.nan)  # extend the irregular stretch
+        else:
+            out.append((int(i), int(j), np.nan))
+    return out
+
+
+def lsim_foh(A: np.ndarray, B: np.ndarray, t: np.ndarray, u: np.ndarray) -> np.ndarray:
+    """States of x' = A x + B u from x(t0) = 0, u linear between samples (first-order hold).
+
+    Exact for piecewise-linear u on any grid (processed as uniform runs); modal recursion
+    (scipy lfilter) when A is well diagonalizable, else a step-by-step matrix-exponential loop.
+    u has shape (n_inputs, n_t); returns x of shape (n_states, n_t).
+    """
+    A = np.atleast_2d(np.asarray(A, dtype=float))
+    B = np.asarray(B, dtype=float).reshape(A.shape[0], -1)
+    u = np.atleast_2d(np.asarray(u, dtype=float))
+    t = np.asarray(t, dtype=float)
+    n, nt = A.shape[0], t.size
+    x = np.zeros((n, nt))
+    if n == 0 or nt < 2:
+        return x
+    lam, V = np.linalg.eig(A)
+    if np.linalg.cond(V) < 1e8:
+        F = np.linalg.solve(V, B.astype(complex)) @ u  # modal forcing (n, nt)
+        z = np.zeros((n, nt), dtype=complex)
+        for i0, i1, h in _segments(t):
+            if not np.isnan(h):  # long uniform run: one recursion per mode in C (lfilter)
+                p1, p2 = _phi12(lam * h)
+                e = np.exp(lam * h)
+                g0, g1 = h * (p1 - p2), h * p2
+                for k in range(n):
+                    g = g0[k] * F[k, i0:i1] + g1[k] * F[k, i0 + 1 : i1 + 1]
+                    zi = [e[k] * z[k, i0]]
+                    z[k, i0 + 1 : i1 + 1] = lfilter([1.0], [1.0, -e[k]], g, zi=zi)[0]
+            else:  # irregular steps: per-step coefficients, recursion vectorized over modes
+                hs = np.diff(t[i0 : i1 + 1])
+                zl = lam[:, None] * hs[None, :]
+                p1, p2 = _phi12(zl)
+                e = np.exp(zl)
+                g = hs * (p1 - p2) * F[:, i0:i1] + hs * p2 * F[:, i0 + 1 : i1 + 1]
+                for k in range(i1 - i0):
+                    z[:, i0 + k + 1] = e[:, k] * z[:, i0 + k] + g[:, k]
+        return np.real(V @ z)
+    m = B.shape[1]
+
+    def foh(h):
+        M = np.zeros((n + 2 * m, n + 2 * m))
+        M[:n, :n], M[:n, n : n + m] = A * h, B * h
+        M[n : n + m, n + m :] = np.eye(m)
+        E = sla.expm(M)
+        return E[:n, :n], E[:n, n : n + m], E[:n, n + m :]
+
+    for i0, i1, h in _segments(t):
+        coef = None if np.isnan(h) else foh(h)
+        for k in range(i0, i1):
+            Phi, G1, G2 = coef if coef is not None else foh(t[k + 1] - t[k])
+            x[:, k + 1] = Phi @ x[:, k] + (G1 - G2) @ u[:, k] + G2 @ u[:, k + 1]
+    return x
+
+
+# --------------------------------------------------------------------------- phase
+def wrap_degrees(deg):
+    """Phase in degrees wrapped to (-180, 180] (a float for a scalar, else an array).
+
+    Computed as 180 - mod(180 - deg, 360), the form :func:`flexwing.rom.frequency_response`
+    has always used (model phases stay bit for bit what they were); for |deg| <= 52 it equals
+    mod(deg + 180, 360) - 180 bit for bit (the form validation's Bode phase errors used). A mod
+    that rounds up to 360 (deg a hair above 180 + k 360) would give -180: mapped to 180.
+    """
+    w = 180.0 - np.mod(180.0 - np.asarray(deg, dtype=float), 360.0)
+    w = np.where(w == -180.0, 180.0, w)
+    return w if w.ndim else float(w)
