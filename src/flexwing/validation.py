@@ -26,7 +26,10 @@ import numpy as np
 import xarray as xr
 from scipy.optimize import brentq
 
+from . import rom
+from .labels import mode_number
 from .lti import wrap_degrees
+from .maneuvers import maneuver_from_dict
 from .provenance import provenance_attrs
 
 __all__ = [
@@ -37,6 +40,7 @@ __all__ = [
     "check_inputs",
     "lift_comparison",
     "pulse_features",
+    "mode_sweep_table",
     "summary_table",
     "grid_convergence",
     "grid_convergence_table",
@@ -183,8 +187,6 @@ def bode_dataset(
     )
     out["dns_magnitude"].attrs["units"] = mag_units
     if model is not None:
-        from . import rom
-
         mag, phase = rom.frequency_response(model, om, wrt=wrt)
         mag, phase = np.asarray(mag, float), np.asarray(phase, float)
         out["rom_magnitude"] = ("omega", mag, {"long_name": f"|C_L / {wrt}| of the model"})
@@ -213,8 +215,6 @@ def bode_dataset(
 
 def check_inputs(ds: xr.Dataset, inputs: Mapping[str, object], rtol: float = 1e-6) -> None:
     """Check that a DNS run's recorded W(t) is the maneuver the model is about to be given."""
-    from .maneuvers import maneuver_from_dict
-
     t = ds["time"].values
     have = {str(v) for v in np.atleast_1d(ds["input"].values)}
     if set(inputs) - have:
@@ -238,9 +238,6 @@ def lift_comparison(ds: xr.Dataset, model, inputs: Mapping[str, object]) -> xr.D
     Returns a dataset (dim ``time``) with ``cl_dns``, ``cl_rom`` and the inputs ``W`` (dim
     ``input``), and the attribute ``error`` = ||C_L,DNS - C_L,ROM||_2 / ||C_L,DNS||_2.
     """
-    from . import rom
-    from .maneuvers import maneuver_from_dict
-
     check_inputs(ds, inputs)
     maneuvers = {
         k: maneuver_from_dict(dict(v)) if isinstance(v, Mapping) else v for k, v in inputs.items()
@@ -276,6 +273,31 @@ def pulse_features(ds: xr.Dataset, fast_window: float, var: str = "cl_dns") -> d
     i = int(np.argmax(np.abs(np.where(fast, y, 0.0))))
     tail = t >= t[-1] - 0.05 * (t[-1] - t[0])
     return {"peak": float(y[i]), "t_peak": float(t[i]), "final": float(np.mean(y[tail]))}
+
+
+def mode_sweep_table(comparisons: Sequence[xr.Dataset], fast_window: float):
+    """|peak| of the fast lift and |final| lift per unit final W, DNS and model, per mode number
+    (pulse comparisons of :func:`lift_comparison`; rigid inputs are left out), sorted by k."""
+    import pandas as pd
+
+    rows = []
+    for comp in comparisons:
+        label = str(comp["input"].values[0])
+        k = mode_number(label)
+        if k is None:
+            continue
+        f, fr = pulse_features(comp, fast_window), pulse_features(comp, fast_window, "cl_rom")
+        w_final = float(comp["W"].sel(input=label).values[-1])
+        rows.append(
+            {
+                "k": k,
+                "peak": abs(f["peak"] / w_final),
+                "final": abs(f["final"] / w_final),
+                "peak_rom": abs(fr["peak"] / w_final),
+                "final_rom": abs(fr["final"] / w_final),
+            }
+        )
+    return pd.DataFrame.from_records(rows, columns=["k", "peak", "final", "peak_rom", "final_rom"])
 
 
 # --------------------------------------------------------------------------------------------
