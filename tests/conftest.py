@@ -9,11 +9,16 @@ os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
 import subprocess  # noqa: E402
 import sys  # noqa: E402
+from collections.abc import Mapping  # noqa: E402
 from pathlib import Path  # noqa: E402
+from typing import Any  # noqa: E402
 
 import control  # noqa: E402
 import numpy as np
 import pytest
+import xarray as xr
+
+from flexwing import rom
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -76,6 +81,54 @@ def run_cli():
         )
 
     return run
+
+
+def response_dataset(
+    model,
+    t,
+    inputs: Mapping[str, Any],
+    *,
+    mach: float = np.nan,
+    reynolds: float = np.nan,
+    noise: float = 0.0,
+    seed: int | None = 0,
+    attrs: Mapping[str, Any] | None = None,
+) -> xr.Dataset:
+    """Lift of a model in the DNS output contract (dims time, input; cl, cd, W, W_dot, W_ddot).
+
+    Used to build synthetic known-answer data for tests (cd is zero; optional Gaussian noise of
+    standard deviation ``noise`` on cl). Not DNS.
+    """
+    t = np.asarray(t, dtype=float)
+    labels = list(inputs)
+    cl = rom.simulate(model, t, inputs)
+    if noise:
+        cl = cl + np.random.default_rng(seed).normal(0.0, noise, t.size)
+    arr = {k: [] for k in ("W", "W_dot", "W_ddot")}
+    for lab in labels:
+        for k, x in zip(arr, rom._input_arrays(inputs[lab], t), strict=True):
+            arr[k].append(x)
+    ds = xr.Dataset(
+        {
+            "cl": (
+                "time",
+                cl,
+                {"units": "1", "long_name": "lift coefficient relative to base flow"},
+            ),
+            "cd": ("time", np.zeros_like(t), {"units": "1", "long_name": "drag coefficient"}),
+            "W": (("input", "time"), np.array(arr["W"]), {"units": "c", "long_name": "input"}),
+            "W_dot": (("input", "time"), np.array(arr["W_dot"]), {"units": "U"}),
+            "W_ddot": (("input", "time"), np.array(arr["W_ddot"]), {"units": "U^2/c"}),
+        },
+        coords={"time": ("time", t, {"units": "c/U"}), "input": labels},
+        attrs={
+            "mach": float(mach),
+            "reynolds": float(reynolds),
+            "source": "synthetic (model)",
+            **(dict(attrs) if attrs else {}),
+        },
+    )
+    return ds
 
 
 # Theodorsen's C(k) as 4 states (Brunton & Rowley 2013, anchors.md), time in semichords b/U

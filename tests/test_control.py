@@ -3,7 +3,7 @@
 import control
 import numpy as np
 import pytest
-from conftest import compressible_truth, pitch_truth
+from conftest import compressible_truth, pitch_truth, response_dataset
 
 from flexwing import rom
 from flexwing.control import control_facts
@@ -13,7 +13,7 @@ MACH = 0.2
 
 
 def _identify(truth, label, grid, pulse):
-    return identify_pulse(rom.response_dataset(truth, grid, {label: pulse}, mach=MACH))
+    return identify_pulse(response_dataset(truth, grid, {label: pulse}, mach=MACH))
 
 
 def _truth_zeros(truth):

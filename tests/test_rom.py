@@ -6,8 +6,10 @@ import control
 import numpy as np
 import pytest
 import xarray as xr
+from conftest import response_dataset
 
 from flexwing import lti, rom
+from flexwing.lti import wrap_degrees
 from flexwing.maneuvers import LinearRamp, RampHold, Sinusoid
 from flexwing.model import PulseModel
 
@@ -98,12 +100,10 @@ def test_frequency_response_wrt_W_and_W_ddot(m1, m2):
     mag_dd, ph_dd = rom.frequency_response(m2, w, wrt="W_ddot")
     H = np.array([control.evalfr(m2.ss, 1j * wi) for wi in w]).ravel()
     np.testing.assert_allclose(mag_dd, np.abs(H), rtol=1e-10)
-    np.testing.assert_allclose(
-        rom.bode_error(np.abs(H), np.angle(H, deg=True), mag_dd, ph_dd)[1], 0, atol=1e-8
-    )
+    np.testing.assert_allclose(wrap_degrees(ph_dd - np.angle(H, deg=True)), 0, atol=1e-8)
     mag, ph = rom.frequency_response(m2, w, wrt="W")
     np.testing.assert_allclose(mag, w**2 * mag_dd, rtol=1e-12)
-    assert np.all(np.abs(rom.bode_error(mag, ph, w**2 * mag_dd, ph_dd + 180)[1]) < 1e-9)
+    assert np.all(np.abs(wrap_degrees(ph_dd + 180 - ph)) < 1e-9)
     assert np.all((ph > -180) & (ph <= 180))
     assert mag[0] == pytest.approx(abs(m2.C_W), rel=1e-3)  # DC gain from W is C_W
     _, ph_u = rom.frequency_response(m2, w, unwrap=True)
@@ -118,8 +118,7 @@ def test_frequency_response_wrt_W_and_W_ddot(m1, m2):
 
 def test_metrics_known_values():
     assert rom.relative_l2_error([3.0, 4.0], [3.0, 4.5]) == pytest.approx(0.1)
-    ratio, dphi = rom.bode_error([2.0, 1.0], [170.0, -90.0], [1.0, 1.1], [-170.0, 90.0])
-    np.testing.assert_allclose(ratio, [0.5, 1.1])
+    dphi = wrap_degrees(np.array([-170.0, 90.0]) - np.array([170.0, -90.0]))
     np.testing.assert_allclose(dphi, [20.0, 180.0])  # wrapped to (-180, 180]
     with pytest.raises(ValueError):
         rom.relative_l2_error([0.0, 0.0], [1.0, 1.0])
@@ -150,7 +149,7 @@ def test_netcdf_round_trip(tmp_path, m1, m2):
 
 def test_response_dataset_follows_dns_contract(m1):
     t = np.linspace(0, 2, 201)
-    ds = rom.response_dataset(
+    ds = response_dataset(
         m1, t, {"mode1": LinearRamp(w_max=1e-3, a=100, t1=0.1, t2=0.2)}, mach=0.2, reynolds=100.0
     )
     assert dict(ds.sizes) == {"time": 201, "input": 1}

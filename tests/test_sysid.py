@@ -4,7 +4,7 @@ import control
 import numpy as np
 import pytest
 import scipy.linalg as sla
-from conftest import compressible_truth, pitch_truth, theodorsen_c
+from conftest import compressible_truth, pitch_truth, response_dataset, theodorsen_c
 
 from flexwing import rom
 from flexwing.maneuvers import LinearRamp, RampHold, Sinusoid
@@ -35,7 +35,7 @@ def ramp_hold_error(model, truth, label):
 def pulse_data(truth, label, grid, pulse, noise=0.0, seed=0):
     """Lift of the true LTI system under the paper's pulse, optional noise (fraction of the
     post-pulse peak lift)."""
-    ds = rom.response_dataset(truth, grid, {label: pulse}, mach=MACH, reynolds=100.0)
+    ds = response_dataset(truth, grid, {label: pulse}, mach=MACH, reynolds=100.0)
     if noise:
         scale = np.abs(ds.cl.values[grid > 0.05]).max()
         rng = np.random.default_rng(seed)
@@ -148,6 +148,41 @@ def test_control_era_dt_scales_B_not_D():
     assert model.D[0, 0] == pytest.approx(0.7 / 0.1)  # D is NOT rescaled: off by 1/dt
 
 
+# known-answer helpers of the ERA tests (the inverse of what ERA does)
+
+
+def markov_from_discrete(Ad, Bd, Cd, n: int) -> np.ndarray:
+    """Y[k] = Cd Ad^(k-1) Bd for k = 1..n (returned as an array of length n), via eigenvalues."""
+    mu, V = np.linalg.eig(Ad)
+    left = (Cd @ V).ravel()
+    right = np.linalg.solve(V, Bd).ravel()
+    k = np.arange(n)[:, None]
+    with np.errstate(divide="ignore"):
+        logmu = np.log(mu.astype(complex))
+    P = np.exp(k * logmu[None, :]) if np.all(mu != 0) else mu[None, :] ** k
+    return np.real(P @ (left * right))
+
+
+def d2c_impulse_invariant(Ad: np.ndarray, dt: float) -> np.ndarray:
+    """Continuous A with expm(A dt) = Ad (principal logarithm); ValueError if none is real.
+
+    A discrete pole on the negative real axis (or at 0) has no real continuous counterpart.
+    """
+    mu = np.linalg.eigvals(Ad)
+    bad = (np.abs(mu.imag) <= 1e-12 * np.abs(mu)) & (mu.real <= 0)
+    if np.any(bad):
+        raise ValueError(
+            f"identified discrete pole(s) {mu[bad]} on the non-positive real axis: "
+            "no real continuous-time model (order too high or dt_era too coarse)"
+        )
+    L = sla.logm(Ad)
+    if np.iscomplexobj(L):
+        if np.max(np.abs(L.imag)) > 1e-8 * max(np.max(np.abs(L.real)), 1.0):
+            raise ValueError("matrix logarithm of the identified discrete model is not real")
+        L = L.real
+    return L / dt
+
+
 def test_block_era_matches_control_on_consecutive_lags():
     sysd = _random_discrete()
     Y = _markov(sysd, 41)
@@ -156,7 +191,7 @@ def test_block_era_matches_control_on_consecutive_lags():
     np.testing.assert_allclose(res.s[:4], S_ref[:4], rtol=1e-10)
     Ad, Bd, Cd = era.era_realize(res, 4)
     np.testing.assert_allclose(
-        era.markov_from_discrete(Ad, Bd, Cd, 40), _markov(ref, 41)[1:], rtol=1e-8, atol=1e-12
+        markov_from_discrete(Ad, Bd, Cd, 40), _markov(ref, 41)[1:], rtol=1e-8, atol=1e-12
     )
 
 
@@ -164,16 +199,16 @@ def test_block_era_exact_on_sparse_blocks_and_d2c():
     A = np.diag([-0.02, -0.5, -3.0])
     B, C, dt = np.ones((3, 1)), np.array([[1.0, -2.0, 0.5]]), 0.01
     Ad = sla.expm(A * dt)
-    Y = np.concatenate([[0.0], era.markov_from_discrete(Ad, B * dt, C, 20001)])
+    Y = np.concatenate([[0.0], markov_from_discrete(Ad, B * dt, C, 20001)])
     edges = era.block_edges((Y.size - 3) // 2, 200, 50)
     assert edges[:3].tolist() == [0, 1, 2] and edges.size <= 201
     res = era.era_svd(Y, edges, edges)
     assert res.s[3] < 1e-10 * res.s[0]
     Adi, Bdi, Cdi = era.era_realize(res, 3)
-    Ac = era.d2c_impulse_invariant(Adi, dt)
+    Ac = d2c_impulse_invariant(Adi, dt)
     np.testing.assert_allclose(np.sort(np.linalg.eigvals(Ac).real), [-3.0, -0.5, -0.02], rtol=1e-7)
     with pytest.raises(ValueError, match="negative real|non-positive"):
-        era.d2c_impulse_invariant(np.array([[-0.5]]), dt)
+        d2c_impulse_invariant(np.array([[-0.5]]), dt)
 
 
 def test_real_modal_realization_matches_residues():
@@ -252,7 +287,7 @@ def test_piston_plateau_with_delay(pulse_grid, paper_pulse, noise):
     """The fast lift lasts M/(1+M) before the wave leaves the chord: no finite-order answer,
     but the transient keeps it; noise is absolute (1 % of the steady lift)."""
     truth = plateau_truth()
-    ds = rom.response_dataset(truth, pulse_grid, {"mode1": paper_pulse}, mach=MACH)
+    ds = response_dataset(truth, pulse_grid, {"mode1": paper_pulse}, mach=MACH)
     ds["cl"] = ds.cl + np.random.default_rng(1).normal(0.0, noise, pulse_grid.size)
     m = identify_pulse(ds)
     assert m.C_Wddot == 0.0
@@ -308,16 +343,14 @@ def test_refuses_bad_data(pulse_grid, paper_pulse):
         identify_pulse(ds.drop_vars("W_ddot"))
     with pytest.raises(ValueError, match=r"not settled.*drifts at"):
         identify_pulse(ds.isel(time=pulse_grid < 20.0))
-    two = rom.response_dataset(truth, pulse_grid[:2000], {"mode1": paper_pulse, "x": paper_pulse})
+    two = response_dataset(truth, pulse_grid[:2000], {"mode1": paper_pulse, "x": paper_pulse})
     with pytest.raises(ValueError, match="one input"):
         identify_pulse(two)
     t = np.arange(0, 100, 0.01)
-    sine = rom.response_dataset(truth, t, {"mode1": Sinusoid(amplitude=1e-3, omega=1.0)})
+    sine = response_dataset(truth, t, {"mode1": Sinusoid(amplitude=1e-3, omega=1.0)})
     with pytest.raises(ValueError, match="not a pulse"):
         identify_pulse(sine)
-    rh = rom.response_dataset(
-        truth, t, {"mode1": RampHold(w_max=1e-3, a=11, t1=1, t2=3, t3=4, t4=6)}
-    )
+    rh = response_dataset(truth, t, {"mode1": RampHold(w_max=1e-3, a=11, t1=1, t2=3, t3=4, t4=6)})
     with pytest.raises(ValueError, match="not a pulse"):
         identify_pulse(rh)
     coarse = ds.isel(time=slice(None, None, 20))  # 2e-3 spacing: the 1e-3 pulse unresolved
@@ -340,7 +373,7 @@ def test_unstable_pole_is_an_error(pulse_grid, paper_pulse):
         states=states,
     )
     t = pulse_grid[pulse_grid < 50]
-    ds = rom.response_dataset(truth, t, {lab: paper_pulse})
+    ds = response_dataset(truth, t, {lab: paper_pulse})
     with pytest.raises(ValueError, match="unstable|no stable model"):
         identify_pulse(ds, settle_tol=1e9)
     with pytest.raises(ValueError, match="unstable"):

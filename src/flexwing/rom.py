@@ -33,8 +33,6 @@ __all__ = [
     "save_model",
     "load_model",
     "relative_l2_error",
-    "bode_error",
-    "response_dataset",
 ]
 
 
@@ -256,13 +254,6 @@ def relative_l2_error(cl_ref, cl_model) -> float:
     return float(np.linalg.norm(a - b) / n)
 
 
-def bode_error(mag_dns, phase_dns, mag_rom, phase_rom):
-    """(magnitude ratio rom/dns, phase difference rom - dns in degrees wrapped to (-180, 180])."""
-    ratio = np.asarray(mag_rom, dtype=float) / np.asarray(mag_dns, dtype=float)
-    dphi = wrap_degrees(np.asarray(phase_rom, dtype=float) - np.asarray(phase_dns, dtype=float))
-    return ratio, dphi
-
-
 # --------------------------------------------------------------------------- netCDF I/O
 _UNITS = {
     "A": ("1/(c/U)", "transient state matrix (eq. 5)"),
@@ -368,52 +359,3 @@ def load_model(path) -> PulseModel | Rom:
         a = {k.removeprefix(p): v for k, v in ds.attrs.items() if k.startswith(p)}
         models.append(_model_from(ds, p, a))
     return Rom(models) if kind == "Rom" else models[0]
-
-
-# --------------------------------------------------------------------------- datasets
-def response_dataset(
-    model,
-    t,
-    inputs: Mapping[str, Any],
-    *,
-    mach: float = np.nan,
-    reynolds: float = np.nan,
-    noise: float = 0.0,
-    seed: int | None = 0,
-    attrs: Mapping[str, Any] | None = None,
-) -> xr.Dataset:
-    """Lift of a model in the DNS output contract (dims time, input; cl, cd, W, W_dot, W_ddot).
-
-    Used to build synthetic known-answer data for tests (cd is zero; optional Gaussian noise of
-    standard deviation ``noise`` on cl). Not DNS.
-    """
-    t = np.asarray(t, dtype=float)
-    labels = list(inputs)
-    cl = simulate(model, t, inputs)
-    if noise:
-        cl = cl + np.random.default_rng(seed).normal(0.0, noise, t.size)
-    arr = {k: [] for k in ("W", "W_dot", "W_ddot")}
-    for lab in labels:
-        for k, x in zip(arr, _input_arrays(inputs[lab], t), strict=True):
-            arr[k].append(x)
-    ds = xr.Dataset(
-        {
-            "cl": (
-                "time",
-                cl,
-                {"units": "1", "long_name": "lift coefficient relative to base flow"},
-            ),
-            "cd": ("time", np.zeros_like(t), {"units": "1", "long_name": "drag coefficient"}),
-            "W": (("input", "time"), np.array(arr["W"]), {"units": "c", "long_name": "input"}),
-            "W_dot": (("input", "time"), np.array(arr["W_dot"]), {"units": "U"}),
-            "W_ddot": (("input", "time"), np.array(arr["W_ddot"]), {"units": "U^2/c"}),
-        },
-        coords={"time": ("time", t, {"units": "c/U"}), "input": labels},
-        attrs={
-            "mach": float(mach),
-            "reynolds": float(reynolds),
-            "source": "synthetic (model)",
-            **(dict(attrs) if attrs else {}),
-        },
-    )
-    return ds

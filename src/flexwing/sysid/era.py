@@ -27,8 +27,6 @@ __all__ = [
     "block_edges",
     "era_svd",
     "era_realize",
-    "markov_from_discrete",
-    "d2c_impulse_invariant",
     "real_modal_realization",
 ]
 
@@ -104,38 +102,6 @@ def era_realize(res: EraResult, r: int) -> tuple[np.ndarray, np.ndarray, np.ndar
     Bd = sh * Vr[0, :]  # first column block is the lag 0 alone (width 1)
     Cd = Ur[0, :] * sh
     return Ad, Bd[:, None], Cd[None, :]
-
-
-def markov_from_discrete(Ad, Bd, Cd, n: int) -> np.ndarray:
-    """Y[k] = Cd Ad^(k-1) Bd for k = 1..n (returned as an array of length n), via eigenvalues."""
-    mu, V = np.linalg.eig(Ad)
-    left = (Cd @ V).ravel()
-    right = np.linalg.solve(V, Bd).ravel()
-    k = np.arange(n)[:, None]
-    with np.errstate(divide="ignore"):
-        logmu = np.log(mu.astype(complex))
-    P = np.exp(k * logmu[None, :]) if np.all(mu != 0) else mu[None, :] ** k
-    return np.real(P @ (left * right))
-
-
-def d2c_impulse_invariant(Ad: np.ndarray, dt: float) -> np.ndarray:
-    """Continuous A with expm(A dt) = Ad (principal logarithm); ValueError if none is real.
-
-    A discrete pole on the negative real axis (or at 0) has no real continuous counterpart.
-    """
-    mu = np.linalg.eigvals(Ad)
-    bad = (np.abs(mu.imag) <= 1e-12 * np.abs(mu)) & (mu.real <= 0)
-    if np.any(bad):
-        raise ValueError(
-            f"identified discrete pole(s) {mu[bad]} on the non-positive real axis: "
-            "no real continuous-time model (order too high or dt_era too coarse)"
-        )
-    L = sla.logm(Ad)
-    if np.iscomplexobj(L):
-        if np.max(np.abs(L.imag)) > 1e-8 * max(np.max(np.abs(L.real)), 1.0):
-            raise ValueError("matrix logarithm of the identified discrete model is not real")
-        L = L.real
-    return L / dt
 
 
 def real_modal_realization(lam: np.ndarray, rho: np.ndarray):
