@@ -28,6 +28,8 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "workflow" / "scripts"))
 
 SCHEMA = ROOT / "workflow" / "schemas" / "config.schema.yaml"
+#: the canonical ramp-up/hold/ramp-down of eq. 6 (Eldredge, Wang & Ol), W_max = 0.01
+RAMP = {"kind": "ramp_hold", "w_max": 0.01, "a": 11.0, "t1": 1.0, "t2": 3.0, "t3": 4.0, "t4": 6.0}
 STUDIES = ROOT / "config" / "studies"
 
 
@@ -38,6 +40,22 @@ def load_campaign(*extra, overrides=None):
 
     paths = [ROOT / "config" / "config.yaml", *extra]
     return load_config(*paths, schema=SCHEMA, studies=STUDIES, overrides=overrides)[0]
+
+
+def job_stats(text: str) -> dict[str, int]:
+    """rule -> job count from the "Job stats:" table Snakemake prints (empty if none)."""
+    import re
+
+    if "Job stats:" not in text:
+        return {}
+    counts = {}
+    for line in text.split("Job stats:", 1)[1].splitlines():
+        m = re.fullmatch(r"\s*([A-Za-z_]\w*)\s+(\d+)\s*", line)
+        if m and m.group(1) != "total":
+            counts[m.group(1)] = int(m.group(2))
+        elif counts and not line.strip():
+            break
+    return counts
 
 
 def job_counts(config):

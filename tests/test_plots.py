@@ -12,12 +12,12 @@ import matplotlib.image as mpimg
 import numpy as np
 import pandas as pd
 import pytest
+from conftest import RAMP
 from test_validation import fixture_model, fixture_run, sine_spec
 
 from flexwing import plots, rom, validation
 
 PULSE = {"kind": "linear_ramp", "w_max": 0.0017453, "a": 100.0, "t1": 0.01, "t2": 0.02}
-RAMP = {"kind": "ramp_hold", "w_max": 0.01, "a": 11.0, "t1": 1.0, "t2": 3.0, "t3": 4.0, "t4": 6.0}
 
 
 def pulse_comparison(label, mach=0.2, **kw):

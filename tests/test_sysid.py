@@ -61,13 +61,10 @@ def plunge_truth(lab="plunge"):
     )
 
 
-def plateau_truth(C_W=6.0, mach=MACH, lab="mode1"):
-    """Piston lift Dp = -8/(pi M) per W_dot held for tau = M/(1+M) (the leading-edge wave
-    crossing the chord, Pade-6 delay) then dropping smoothly, plus Theodorsen-lagged C_W."""
+def _with_fast_part(fast, C_W, lab):
+    """Theodorsen-lagged quasi-steady lift C_W C(s) W plus a fast part driven by W_dot (a
+    python-control system), as one eq. 5 StateSpace with states x..., W, W_dot."""
     Ac, Bc, Cc, Dc = theodorsen_c()
-    Dp, tau = -8 / (np.pi * mach), mach / (1 + mach)
-    num, den = control.pade(tau, 6)
-    fast = control.ss(Dp * (1 - control.tf(num, den) * control.tf([1], [tau / 4, 1]) ** 2))
     nf = fast.nstates
     n = 4 + nf + 2
     A = np.zeros((n, n))
@@ -81,23 +78,21 @@ def plateau_truth(C_W=6.0, mach=MACH, lab="mode1"):
     )
 
 
+def plateau_truth(C_W=6.0, mach=MACH, lab="mode1"):
+    """Piston lift Dp = -8/(pi M) per W_dot held for tau = M/(1+M) (the leading-edge wave
+    crossing the chord, Pade-6 delay) then dropping smoothly, plus Theodorsen-lagged C_W."""
+    Dp, tau = -8 / (np.pi * mach), mach / (1 + mach)
+    num, den = control.pade(tau, 6)
+    fast = control.ss(Dp * (1 - control.tf(num, den) * control.tf([1], [tau / 4, 1]) ** 2))
+    return _with_fast_part(fast, C_W, lab)
+
+
 def lagged_truth(C_W=6.0, mach=MACH, eps=0.004, lab="mode1"):
     """compressible_truth with the piston lift smoothed by a lag eps (as a DNS grid smooths the
     wave fronts): the lag is faster than the pulse's tail, so it shows only during the pulse."""
-    Ac, Bc, Cc, Dc = theodorsen_c()
     Dp, tau = -8 / (np.pi * mach), mach / (1 + mach)
     fast = control.ss(control.tf([Dp * tau, 0.0], np.polymul([tau, 1.0], [eps, 1.0])))
-    nf = fast.nstates
-    n = 4 + nf + 2
-    A = np.zeros((n, n))
-    A[:4, :4], A[:4, n - 2 : n - 1], A[n - 2, n - 1] = Ac, Bc, 1.0
-    A[4 : 4 + nf, 4 : 4 + nf], A[4 : 4 + nf, n - 1 :] = fast.A, fast.B
-    C = np.zeros((1, n))
-    C[0, :4], C[0, 4 : 4 + nf], C[0, n - 2] = C_W * Cc, fast.C, C_W * Dc
-    states = [f"x{i}_{lab}" for i in range(4 + nf)] + [f"W_{lab}", f"W_dot_{lab}"]
-    return control.StateSpace(
-        A, np.eye(n)[:, -1:], C, [[0.0]], inputs=[f"W_ddot_{lab}"], outputs=["C_L"], states=states
-    )
+    return _with_fast_part(fast, C_W, lab)
 
 
 def dns_grid(t_end=30.0):

@@ -12,6 +12,7 @@ import math
 import numpy as np
 import pytest
 import xarray as xr
+from conftest import RAMP
 
 from flexwing import lti, rom, validation
 from flexwing.maneuvers import maneuver_from_dict
@@ -127,15 +128,7 @@ def test_bode_dataset_errors_are_zero_for_the_true_model_and_not_for_another():
 
 def test_lift_comparison_of_the_true_model_has_zero_error():
     model = fixture_model()
-    spec = {
-        "kind": "ramp_hold",
-        "w_max": 0.01,
-        "a": 11.0,
-        "t1": 1.0,
-        "t2": 3.0,
-        "t3": 4.0,
-        "t4": 6.0,
-    }
+    spec = dict(RAMP)
     t = np.linspace(0, 10, 1001)
     ds = fixture_run(model, {"mode1": spec}, t)
     comp = validation.lift_comparison(ds, model, {"mode1": spec})

@@ -2,14 +2,13 @@
 
 from __future__ import annotations
 
-import re
 import subprocess
 import sys
 from pathlib import Path
 
 import pytest
 from conftest import job_counts as planned_counts
-from conftest import load_campaign
+from conftest import job_stats, load_campaign
 
 ROOT = Path(__file__).resolve().parents[1]
 SNAKEMAKE = [sys.executable, "-m", "snakemake"]
@@ -25,15 +24,8 @@ def job_counts(*args: str) -> dict[str, int]:
     proc = dry_run(*args)
     assert proc.returncode == 0, proc.stdout + proc.stderr
     text = proc.stdout + proc.stderr
-    table = text.split("Job stats:", 1)[1]
-    counts = {}
-    for line in table.splitlines():
-        m = re.fullmatch(r"\s*([A-Za-z_][\w]*)\s+(\d+)\s*", line)
-        if m and m.group(1) != "total":
-            counts[m.group(1)] = int(m.group(2))
-        elif counts and not line.strip():
-            break
-    return counts
+    assert "Job stats:" in text, text
+    return job_stats(text)
 
 
 def expected(config_overrides=None, *files):

@@ -7,7 +7,6 @@ The tiny grid checks plumbing, not physics: its models are not expected to valid
 
 from __future__ import annotations
 
-import re
 import subprocess
 import sys
 from pathlib import Path
@@ -17,6 +16,7 @@ import numpy as np
 import pandas as pd
 import pytest
 import xarray as xr
+from conftest import job_stats
 
 ROOT = Path(__file__).resolve().parents[1]
 CONFIGS = [str(ROOT / "config" / "config.yaml"), str(ROOT / "tests" / "configs" / "tiny.yaml")]
@@ -41,17 +41,7 @@ def snakemake(workdir: Path, *args: str, timeout=900) -> subprocess.CompletedPro
 
 
 def planned(proc) -> dict[str, int]:
-    text = proc.stdout + proc.stderr
-    if "Job stats:" not in text:
-        return {}
-    counts = {}
-    for line in text.split("Job stats:", 1)[1].splitlines():
-        m = re.fullmatch(r"\s*([A-Za-z_]\w*)\s+(\d+)\s*", line)
-        if m and m.group(1) != "total":
-            counts[m.group(1)] = int(m.group(2))
-        elif counts and not line.strip():
-            break
-    return counts
+    return job_stats(proc.stdout + proc.stderr)
 
 
 @pytest.fixture(scope="module")

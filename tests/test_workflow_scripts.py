@@ -13,6 +13,7 @@ import numpy as np
 import pandas as pd
 import pytest
 import yaml
+from conftest import RAMP
 from test_validation import fixture_model, fixture_run
 
 from flexwing import rom
@@ -59,12 +60,12 @@ def test_pulse_check_control_and_summary_scripts(tmp_path):
     rom.save_model(model, tmp_path / "model.nc")
 
     out = Files(str(tmp_path / "check.nc"))
-    script("pulse_check").main(
+    script("lift_comparison").main(
         mock(
             tmp_path,
             output=out,
             params={"inputs": {"mode1": PULSE}},
-            pulse=str(tmp_path / "pulse.nc"),
+            dns=str(tmp_path / "pulse.nc"),
             model=str(tmp_path / "model.nc"),
         )
     )
@@ -79,16 +80,7 @@ def test_pulse_check_control_and_summary_scripts(tmp_path):
 
 def test_figure_script(tmp_path):
     out = SimpleNamespace(png=str(tmp_path / "f.png"), pdf=str(tmp_path / "f.pdf"))
-    man = {
-        "label": "mode1",
-        "kind": "ramp_hold",
-        "w_max": 0.01,
-        "a": 11.0,
-        "t1": 1.0,
-        "t2": 3.0,
-        "t3": 4.0,
-        "t4": 6.0,
-    }
+    man = {"label": "mode1", **RAMP}
     script("fig1_maneuver").main(mock(tmp_path, output=out, params={"maneuver": man, "dpi": 50}))
     assert (tmp_path / "f.png").stat().st_size > 0 and (tmp_path / "f.pdf").stat().st_size > 0
 

@@ -35,10 +35,11 @@ rule fig2_pulse_response:
     conda:
         "../../envs/flexwing.yaml"
     params:
+        figure="fig2_pulse_response",
         fast_window=config["figures"]["fast_window"],
         dpi=config["figures"]["dpi"],
     script:
-        "../scripts/fig2_pulse_response.py"
+        "../scripts/pulse_figure.py"
 
 
 rule fig3_bode:
@@ -109,7 +110,7 @@ rule pulse_vs_mode:
         "../scripts/pulse_vs_mode.py"
 
 
-rule pulse_vs_mach:
+use rule fig2_pulse_response as pulse_vs_mach with:
     input:
         pulses=expand(f"{VAL}/pulse_{{input}}.nc", mach=MACHS, input=FIG_INPUTS[:1]),
     output:
@@ -121,10 +122,7 @@ rule pulse_vs_mach:
         pdf=f"{FIG}/pulse_vs_mach.pdf",
     log:
         f"{LOGS}/figures/pulse_vs_mach.log",
-    conda:
-        "../../envs/flexwing.yaml"
     params:
+        figure="pulse_vs_mach",
         fast_window=config["figures"]["fast_window"],
         dpi=config["figures"]["dpi"],
-    script:
-        "../scripts/pulse_vs_mach.py"

@@ -3,7 +3,7 @@
 
 rule pulse_check:
     input:
-        pulse=f"{DNS}/pulse/{{input}}.nc",
+        dns=f"{DNS}/pulse/{{input}}.nc",
         model=f"{ROM}/{{input}}.nc",
     output:
         f"{VAL}/pulse_{{input}}.nc",
@@ -14,7 +14,7 @@ rule pulse_check:
     params:
         inputs=pulse_inputs,
     script:
-        "../scripts/pulse_check.py"
+        "../scripts/lift_comparison.py"
 
 
 rule bode:
@@ -47,7 +47,7 @@ rule maneuver_compare:
     params:
         inputs=maneuver_inputs,
     script:
-        "../scripts/maneuver_compare.py"
+        "../scripts/lift_comparison.py"
 
 
 rule rom_summary:

@@ -58,3 +58,18 @@ def run_dns_job(snakemake, runner, what: str, *extra_inputs) -> None:
             log=log,
             checkpoint_path=str(checkpoint),
         )
+
+
+def save_figure(snakemake, fig) -> None:
+    """A figure rule's outputs: ``output.png`` (at ``params.dpi``) and ``output.pdf``."""
+    from flexwing.plots import save_figure as save
+
+    save(fig, snakemake.output.png, snakemake.output.pdf, dpi=snakemake.params.dpi)
+
+
+def save_table(snakemake, table) -> None:
+    """A table rule's ``output.table`` (CSV, written atomically), echoed to the log."""
+    from flexwing.ncio import write_csv_atomic
+
+    write_csv_atomic(table, snakemake.output.table)
+    print(table.to_string())

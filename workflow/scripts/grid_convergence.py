@@ -1,9 +1,7 @@
 """Rule `grid_convergence`: the mode-1 pulse on several grids; order, Richardson, GCI."""
 
 import xarray as xr
-from _common import logged
-
-from flexwing.ncio import write_csv_atomic
+from _common import logged, save_figure, save_table
 
 
 def main(snakemake):
@@ -15,10 +13,9 @@ def main(snakemake):
             with xr.open_dataset(path) as ds:
                 runs[name] = ds.load()
         table = validation.grid_convergence_table(runs, snakemake.params.fast_window)
-        write_csv_atomic(table, snakemake.output.table)
-        print(table.to_string())
+        save_table(snakemake, table)
         fig = plots.grid_convergence_figure(runs, table)
-        plots.save_figure(fig, snakemake.output.png, snakemake.output.pdf, dpi=snakemake.params.dpi)
+        save_figure(snakemake, fig)
 
 
 if __name__ == "__main__":

@@ -3,9 +3,7 @@
 from pathlib import Path
 
 import xarray as xr
-from _common import logged
-
-from flexwing.ncio import write_csv_atomic
+from _common import logged, save_figure, save_table
 
 
 def main(snakemake):
@@ -18,10 +16,9 @@ def main(snakemake):
             with xr.open_dataset(path) as ds:
                 runs[Path(path).parent.name].append(ds.load())
         table = steady.steady_table(runs)
-        write_csv_atomic(table, snakemake.output.table)
-        print(table.to_string())
+        save_table(snakemake, table)
         fig = plots.steady_lift_figure(table, grids)
-        plots.save_figure(fig, snakemake.output.png, snakemake.output.pdf, dpi=snakemake.params.dpi)
+        save_figure(snakemake, fig)
 
 
 if __name__ == "__main__":

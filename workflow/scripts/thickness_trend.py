@@ -2,9 +2,7 @@
 plate's own thickness by several laws, each with a holdout (check 6)."""
 
 import pandas as pd
-from _common import logged
-
-from flexwing.ncio import write_csv_atomic
+from _common import logged, save_figure, save_table
 
 
 def main(snakemake):
@@ -13,10 +11,9 @@ def main(snakemake):
     with logged(snakemake.log[0]):
         tables = [pd.read_csv(path) for path in snakemake.input.tables]
         table = steady.thickness_trend_table(tables, snakemake.params.target)
-        write_csv_atomic(table, snakemake.output.table)
-        print(table.to_string())
+        save_table(snakemake, table)
         fig = plots.thickness_trend_figure(table)
-        plots.save_figure(fig, snakemake.output.png, snakemake.output.pdf, dpi=snakemake.params.dpi)
+        save_figure(snakemake, fig)
 
 
 if __name__ == "__main__":
