@@ -173,19 +173,18 @@ def test_interrupted_dns_job_resumes_with_rerun_incomplete(tmp_path):
 
 
 def test_steady_lift_with_grid_sequencing(tmp_path):
-    """`snakemake steady_lift` on three tiny grids with steady_lift.sequence: each grid's run
+    """`snakemake steady_lift` on a study of three tiny grids with sequence: each grid's run
     starts from the coarser grid's flow (recorded in the file) and the table gets one row."""
     grids = "{a: {nx: 40, ny: 34, dx_min: 0.07}, b: {nx: 48, ny: 40, dx_min: 0.05}, " \
         "c: {nx: 56, ny: 46, dx_min: 0.04}}"  # fmt: skip
-    study = (
-        "steady_lift={study: seq, sequence: true, grids: " + grids + ", "
-        "inputs: {pitch: null, mode2: null, mode3: null}}"
+    study = "studies={seq: {sequence: true, grids: " + grids + ", inputs: {mode1: 0.0017453}}}"
+    proc = snakemake(
+        tmp_path, "steady_lift", "--cores", "2", "--config", study, "steady_lift={studies: [seq]}"
     )
-    proc = snakemake(tmp_path, "steady_lift", "--cores", "2", "--config", study)
     assert proc.returncode == 0, proc.stdout[-5000:] + proc.stderr[-5000:]
     starts = {}
     for g in "abc":
-        with xr.open_dataset(tmp_path / f"results/steady_lift/{g}/mode1.nc") as ds:
+        with xr.open_dataset(tmp_path / f"results/steady_lift/seq/{g}/mode1.nc") as ds:
             starts[g] = (ds.attrs["initial_state"], ds.attrs.get("initial_grid", ""))
     assert starts["a"][0] == "impulsive start"
     assert starts["b"] == ("mode1.nc", starts["b"][1]) and starts["b"][1].startswith("40 x 34")

@@ -8,8 +8,6 @@ stacked, outputs summed: the paper's "simple superimposition").
 from __future__ import annotations
 
 import json
-import os
-import tempfile
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -23,6 +21,7 @@ from scipy.linalg import block_diag
 from .lti import lsim_foh, wrap_degrees
 from .maneuvers import Maneuver
 from .model import PulseModel
+from .ncio import write_netcdf_atomic
 from .provenance import provenance_attrs
 
 __all__ = [
@@ -331,18 +330,7 @@ def save_model(model: PulseModel | Rom, path) -> Path:
         data.update(_model_vars(m, p))
         for k, v in _model_attrs(m).items():
             attrs[f"{p}{k}"] = v
-    ds = xr.Dataset(data, attrs=attrs)
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    os.close(fd)
-    try:
-        ds.to_netcdf(tmp, engine="netcdf4")
-        os.replace(tmp, path)
-    finally:
-        if os.path.exists(tmp):
-            os.remove(tmp)
-    return path
+    return write_netcdf_atomic(xr.Dataset(data, attrs=attrs), path)
 
 
 def load_model(path) -> PulseModel | Rom:

@@ -5,6 +5,7 @@ import xarray as xr
 from _common import logged
 
 from flexwing import rom, validation
+from flexwing.model import PulseModel
 from flexwing.ncio import write_netcdf_atomic
 
 
@@ -14,7 +15,8 @@ def main(snakemake):
             ds = ds.load()
         model = rom.load_model(snakemake.input.model)
         comparison = validation.lift_comparison(ds, model, dict(snakemake.params.inputs))
-        print(f"{snakemake.input.dns}: model error e = {comparison.attrs['error']:.3e}")
+        what = "pulse reproduction" if isinstance(model, PulseModel) else "maneuver"
+        print(f"{what} error {comparison.attrs['error']:.3e}")
         write_netcdf_atomic(comparison, snakemake.output[0])
 
 
