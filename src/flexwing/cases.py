@@ -143,7 +143,9 @@ def _base(config: Mapping, mach: float, grid: Mapping | None = None) -> dict:
         },
         "grid": copy.deepcopy(dict(config["grid"] if grid is None else grid)),
         "body": copy.deepcopy(dict(config["body"])),
-        "numerics": _given(solver, ("filter_sigma", "sponge_width", "sponge_strength")),
+        "numerics": _given(
+            solver, ("filter_sigma", "sponge_width", "sponge_strength", "step_independent")
+        ),
         "run": {
             **_given(solver, ("checkpoint_minutes", "progress_seconds")),
             "snapshot_times": [],
@@ -155,7 +157,7 @@ def _time(config: Mapping, t_end: float, dt_output: float) -> dict:
     return {
         "t_end": float(t_end),
         "dt_output": float(dt_output),
-        **_given(config["solver"], ("cfl", "fourier")),
+        **_given(config["solver"], ("cfl", "fourier", "viscous")),
     }
 
 

@@ -149,9 +149,21 @@ properties:
     properties:
       cfl: {type: number, exclusiveMinimum: 0, maximum: 2, description: "acoustic CFL number"}
       fourier: {type: number, exclusiveMinimum: 0, maximum: 0.52, description: "viscous limit"}
+      viscous:
+        enum: [explicit, rkl2]
+        description: >-
+          the viscous and heat-conduction terms: in the RK4 step (explicit, step bounded by the
+          viscous limit too) or Strang-split and super-time-stepped by RKL2 (only the acoustic
+          limit bounds the step; docs/dns.md); unset means explicit
       filter_sigma: {type: number, minimum: 0, maximum: 1, description: "strength of the 6th-order filter applied once per step"}
       sponge_width: {type: number, minimum: 0, description: "far-field sponge, in chords"}
       sponge_strength: {type: number, minimum: 0, description: "far-field sponge relaxation rate (U/c)"}
+      step_independent:
+        type: boolean
+        description: >-
+          the BDIM blend as an implicit relaxation over the grid's explicit time scale and the
+          filter's strength per unit time, so that the steady state does not depend on the step
+          (docs/dns.md); unset means false (the stage blend)
       checkpoint_minutes: {$ref: "#/$defs/positive", default: 5.0, description: "wall time between checkpoints of a DNS run (resume after a kill)"}
       progress_seconds: {$ref: "#/$defs/positive", default: 10.0, description: "wall time between progress lines in a job log"}
 

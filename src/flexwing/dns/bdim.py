@@ -334,17 +334,25 @@ def blend_weights(x, y, i0, i1, j0, j1, geo, eps, order):
 
 
 @njit(cache=True, parallel=True)
-def blend_apply(q, x, y, i0, i1, j0, j1, w, order):
+def blend_apply(q, x, y, i0, i1, j0, j1, w, order, rate, ref):
     """BDIM blend u <- mu0 u + (1 - mu0) u_b [+ mu1 d(u - u_b)/dn for order 1] on the index box,
     with the weights of `blend_weights` (numba form of blend_velocity).  The first-order term
     takes its fluid derivatives, by central differences on the grid, from the velocity before
-    the blend."""
+    the blend, or from `ref` (the step's start state, for the step-independent blend: pass q
+    itself otherwise).
+
+    `rate` >= 0: the blend as the implicit (backward-Euler) step of the relaxation
+    du/dt = -(1 - mu0) / (mu0 T) (u - u_b) over an increment rate T: mu0 is replaced by
+    mu^ = mu0 / (mu0 + (1 - mu0) rate) and mu1 by mu1 (1 - mu^) / (1 - mu0). At rate = 1 this is
+    the stage blend; its steady state in the band, (1 - mu0)(u - u_b) = mu0 T r, does not depend
+    on the increment (with the first-order derivatives taken from the step's start, `ref`).
+    rate < 0: the stage blend as it is."""
     if order == 1:  # the pre-blend velocity on the box and a one-node rim
         vel = np.empty((2, i1 - i0 + 2, j1 - j0 + 2))
         for i in range(i0 - 1, i1 + 1):  # serial: a small box, not worth a parallel launch
             for j in range(j0 - 1, j1 + 1):
-                vel[0, i - i0 + 1, j - j0 + 1] = q[1, i, j] / q[0, i, j]
-                vel[1, i - i0 + 1, j - j0 + 1] = q[2, i, j] / q[0, i, j]
+                vel[0, i - i0 + 1, j - j0 + 1] = ref[1, i, j] / ref[0, i, j]
+                vel[1, i - i0 + 1, j - j0 + 1] = ref[2, i, j] / ref[0, i, j]
     else:
         vel = np.empty((2, 1, 1))
     for i in prange(i0, i1):
@@ -353,12 +361,16 @@ def blend_apply(q, x, y, i0, i1, j0, j1, w, order):
             if w[W_FLUID, a, b] != 0.0:
                 continue
             mu, ub, vb = w[W_MU0, a, b], w[W_UB, a, b], w[W_VB, a, b]
+            m1 = w[W_MU1, a, b]
+            if rate >= 0.0:
+                mh = mu / (mu + (1.0 - mu) * rate) if mu > 0.0 else 0.0
+                m1 = m1 * (1.0 - mh) / (1.0 - mu) if mu < 1.0 else 0.0
+                mu = mh
             rho = q[0, i, j]
             uo = q[1, i, j] / rho
             vo = q[2, i, j] / rho
             un = mu * uo + (1.0 - mu) * ub
             vn = mu * vo + (1.0 - mu) * vb
-            m1 = w[W_MU1, a, b]
             if order == 1 and m1 != 0.0:
                 nx, ny = w[W_NX, a, b], w[W_NY, a, b]
                 hx = 1.0 / (x[i + 1] - x[i - 1])

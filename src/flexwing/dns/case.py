@@ -155,6 +155,10 @@ CASE_SCHEMA = {
                     "default": None,
                 },
                 "t_fine": {"type": "number", "minimum": 0, "default": 0.0},
+                # the viscous and heat-conduction terms: in the RK4 step (explicit), or
+                # Strang-split and super-time-stepped by RKL2 (`solver`), so that only the
+                # acoustic limit bounds the step; time-accurate (global-step) runs only
+                "viscous": {"enum": ["explicit", "rkl2"], "default": "explicit"},
             },
             "default": {},
         },
@@ -165,6 +169,10 @@ CASE_SCHEMA = {
                 "filter_sigma": {"type": "number", "minimum": 0, "maximum": 1, "default": 0.1},
                 "sponge_width": {"type": "number", "minimum": 0, "default": 10.0},
                 "sponge_strength": {"type": "number", "minimum": 0, "default": 5.0},
+                # the BDIM blend as the implicit relaxation over the grid's explicit time scale
+                # and the filter's strength per unit time: a steady state that does not depend
+                # on the step (`solver.Solver`, `bdim.blend_apply`)
+                "step_independent": {"type": "boolean", "default": False},
             },
             "default": {},
         },

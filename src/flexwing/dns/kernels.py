@@ -110,6 +110,68 @@ def rhs_fused(q, prim, dy, rhs, ix, iy, sx, sy, sigx, sigy, qinf, mu, kappa):
               0.0, 0.0, RHS_ONLY, None)  # fmt: skip
 
 
+@njit(inline="always", **_OPTS)
+def _viscous_terms(prim, dy, i, j, a, b, d, e, ja, jb, jd, je,
+                   cx, cxx, csx, cy, cyy, csy, mu, kappa):  # fmt: skip
+    """The viscous and heat-conduction terms at node (i, j) from the primitives and the
+    y-derivatives u_y, v_y: (u, v, div tau_x, div tau_y, the dissipation tau : grad u, the heat
+    conduction kappa lap T). a, b, d, e are i-2, i-1, i+1, i+2, ja ... je the same in j; the c*
+    are the metric factors of the D1/D2 stencils. Inlined into the kernels that use it."""
+    c43 = 4.0 / 3.0
+    c13 = 1.0 / 3.0
+    c23 = 2.0 / 3.0
+    # ---- velocity and temperature derivatives
+    u0 = prim[0, i, j]
+    v0 = prim[1, i, j]
+    s1u = prim[0, a, j] - 8.0 * prim[0, b, j] + 8.0 * prim[0, d, j] - prim[0, e, j]
+    s1v = prim[1, a, j] - 8.0 * prim[1, b, j] + 8.0 * prim[1, d, j] - prim[1, e, j]
+    s1T = prim[3, a, j] - 8.0 * prim[3, b, j] + 8.0 * prim[3, d, j] - prim[3, e, j]
+    s2u = -prim[0, a, j] + 16.0 * prim[0, b, j] - 30.0 * u0 + 16.0 * prim[0, d, j] - prim[0, e, j]
+    s2v = -prim[1, a, j] + 16.0 * prim[1, b, j] - 30.0 * v0 + 16.0 * prim[1, d, j] - prim[1, e, j]
+    s2T = (
+        -prim[3, a, j]
+        + 16.0 * prim[3, b, j]
+        - 30.0 * prim[3, i, j]
+        + 16.0 * prim[3, d, j]
+        - prim[3, e, j]
+    )
+    t1u = prim[0, i, ja] - 8.0 * prim[0, i, jb] + 8.0 * prim[0, i, jd] - prim[0, i, je]
+    t1v = prim[1, i, ja] - 8.0 * prim[1, i, jb] + 8.0 * prim[1, i, jd] - prim[1, i, je]
+    t1T = prim[3, i, ja] - 8.0 * prim[3, i, jb] + 8.0 * prim[3, i, jd] - prim[3, i, je]
+    t2u = (
+        -prim[0, i, ja] + 16.0 * prim[0, i, jb] - 30.0 * u0 + 16.0 * prim[0, i, jd] - prim[0, i, je]
+    )
+    t2v = (
+        -prim[1, i, ja] + 16.0 * prim[1, i, jb] - 30.0 * v0 + 16.0 * prim[1, i, jd] - prim[1, i, je]
+    )
+    t2T = (
+        -prim[3, i, ja]
+        + 16.0 * prim[3, i, jb]
+        - 30.0 * prim[3, i, j]
+        + 16.0 * prim[3, i, jd]
+        - prim[3, i, je]
+    )
+    ux = cx * s1u
+    vx = cx * s1v
+    uy = dy[0, i, j]
+    vy = dy[1, i, j]
+    uxy = cx * (dy[0, a, j] - 8.0 * dy[0, b, j] + 8.0 * dy[0, d, j] - dy[0, e, j])
+    vxy = cx * (dy[1, a, j] - 8.0 * dy[1, b, j] + 8.0 * dy[1, d, j] - dy[1, e, j])
+    uxx = cxx * s2u + csx * s1u
+    vxx = cxx * s2v + csx * s1v
+    Txx = cxx * s2T + csx * s1T
+    uyy = cyy * t2u + csy * t1u
+    vyy = cyy * t2v + csy * t1v
+    Tyy = cyy * t2T + csy * t1T
+    div_tx = mu * (c43 * uxx + uyy + c13 * vxy)
+    div_ty = mu * (vxx + c43 * vyy + c13 * uxy)
+    txx = mu * (c43 * ux - c23 * vy)
+    tyy = mu * (c43 * vy - c23 * ux)
+    txy = mu * (uy + vx)
+    phi = txx * ux + txy * (uy + vx) + tyy * vy
+    return u0, v0, div_tx, div_ty, phi, kappa * (Txx + Tyy)
+
+
 @njit(parallel=True, **_OPTS)
 def rhs_stage(q, prim, dy, out, q0, acc, ix, iy, sx, sy, sigx, sigy, qinf, mu, kappa,
               c_stage, c_acc, mode, tau=None):  # fmt: skip
@@ -130,9 +192,6 @@ def rhs_stage(q, prim, dy, out, q0, acc, ix, iy, sx, sy, sigx, sigy, qinf, mu, k
     """
     nx, ny = q.shape[1], q.shape[2]
     k12 = 1.0 / 12.0
-    c43 = 4.0 / 3.0
-    c13 = 1.0 / 3.0
-    c23 = 2.0 / 3.0
     if mode != RHS_ONLY:
         _held_edges(out, q0, acc, mode)
     for i in prange(2, nx - 2):
@@ -186,75 +245,9 @@ def rhs_stage(q, prim, dy, out, q0, acc, ix, iy, sx, sy, sigx, sigy, qinf, mu, k
                 + 8.0 * (q[3, i, jd] + prim[2, i, jd]) * prim[1, i, jd]
                 - (q[3, i, je] + prim[2, i, je]) * prim[1, i, je]
             )
-            # ---- velocity and temperature derivatives
-            u0 = prim[0, i, j]
-            v0 = prim[1, i, j]
-            s1u = prim[0, a, j] - 8.0 * prim[0, b, j] + 8.0 * prim[0, d, j] - prim[0, e, j]
-            s1v = prim[1, a, j] - 8.0 * prim[1, b, j] + 8.0 * prim[1, d, j] - prim[1, e, j]
-            s1T = prim[3, a, j] - 8.0 * prim[3, b, j] + 8.0 * prim[3, d, j] - prim[3, e, j]
-            s2u = (
-                -prim[0, a, j]
-                + 16.0 * prim[0, b, j]
-                - 30.0 * u0
-                + 16.0 * prim[0, d, j]
-                - prim[0, e, j]
+            u0, v0, div_tx, div_ty, phi, heat = _viscous_terms(
+                prim, dy, i, j, a, b, d, e, ja, jb, jd, je, cx, cxx, csx, cy, cyy, csy, mu, kappa
             )
-            s2v = (
-                -prim[1, a, j]
-                + 16.0 * prim[1, b, j]
-                - 30.0 * v0
-                + 16.0 * prim[1, d, j]
-                - prim[1, e, j]
-            )
-            s2T = (
-                -prim[3, a, j]
-                + 16.0 * prim[3, b, j]
-                - 30.0 * prim[3, i, j]
-                + 16.0 * prim[3, d, j]
-                - prim[3, e, j]
-            )
-            t1u = prim[0, i, ja] - 8.0 * prim[0, i, jb] + 8.0 * prim[0, i, jd] - prim[0, i, je]
-            t1v = prim[1, i, ja] - 8.0 * prim[1, i, jb] + 8.0 * prim[1, i, jd] - prim[1, i, je]
-            t1T = prim[3, i, ja] - 8.0 * prim[3, i, jb] + 8.0 * prim[3, i, jd] - prim[3, i, je]
-            t2u = (
-                -prim[0, i, ja]
-                + 16.0 * prim[0, i, jb]
-                - 30.0 * u0
-                + 16.0 * prim[0, i, jd]
-                - prim[0, i, je]
-            )
-            t2v = (
-                -prim[1, i, ja]
-                + 16.0 * prim[1, i, jb]
-                - 30.0 * v0
-                + 16.0 * prim[1, i, jd]
-                - prim[1, i, je]
-            )
-            t2T = (
-                -prim[3, i, ja]
-                + 16.0 * prim[3, i, jb]
-                - 30.0 * prim[3, i, j]
-                + 16.0 * prim[3, i, jd]
-                - prim[3, i, je]
-            )
-            ux = cx * s1u
-            vx = cx * s1v
-            uy = dy[0, i, j]
-            vy = dy[1, i, j]
-            uxy = cx * (dy[0, a, j] - 8.0 * dy[0, b, j] + 8.0 * dy[0, d, j] - dy[0, e, j])
-            vxy = cx * (dy[1, a, j] - 8.0 * dy[1, b, j] + 8.0 * dy[1, d, j] - dy[1, e, j])
-            uxx = cxx * s2u + csx * s1u
-            vxx = cxx * s2v + csx * s1v
-            Txx = cxx * s2T + csx * s1T
-            uyy = cyy * t2u + csy * t1u
-            vyy = cyy * t2v + csy * t1v
-            Tyy = cyy * t2T + csy * t1T
-            div_tx = mu * (c43 * uxx + uyy + c13 * vxy)
-            div_ty = mu * (vxx + c43 * vyy + c13 * uxy)
-            txx = mu * (c43 * ux - c23 * vy)
-            tyy = mu * (c43 * vy - c23 * ux)
-            txy = mu * (uy + vx)
-            phi = txx * ux + txy * (uy + vx) + tyy * vy
             sg = sgx if sgx > sigy[j] else sigy[j]
             out[0, i, j] = -cx * f0 - cy * g0 - sg * (q[0, i, j] - qinf[0])
             out[1, i, j] = -cx * f1 - cy * g1 + div_tx - sg * (q[1, i, j] - qinf[1])
@@ -265,7 +258,7 @@ def rhs_stage(q, prim, dy, out, q0, acc, ix, iy, sx, sy, sigx, sigy, qinf, mu, k
                 + u0 * div_tx
                 + v0 * div_ty
                 + phi
-                + kappa * (Txx + Tyy)
+                + heat
                 - sg * (q[3, i, j] - qinf[3])
             )
         # the RK4 update of row i: r sits in out[:, i] (in L1) and is replaced by the stage state
@@ -299,6 +292,70 @@ def rhs_stage(q, prim, dy, out, q0, acc, ix, iy, sx, sy, sigx, sigy, qinf, mu, k
                         r = out[m, i, j] * tau[i, j]
                         acc[m, i, j] += c_acc * r
                         out[m, i, j] = q0[m, i, j] + c_stage * r
+
+
+RKL_FIRST, RKL_NEXT = 0, 1
+
+
+@njit(parallel=True, **_OPTS)
+def viscous_stage(prim, dy, out, y0, y1, y2, l0, ix, iy, sx, sy, mu, kappa,
+                  c_mu, c_nu, c_l, c_l0, mode):  # fmt: skip
+    """One stage of RKL2 super-time-stepping (Meyer, Balsara & Aslam, JCP 257, 2014) on the
+    viscous and heat-conduction terms L alone (momentum and energy; the density is unchanged),
+    L evaluated on the state Y_{j-1} whose primitives and y-derivatives are prim, dy:
+
+      RKL_FIRST  l0 = L(Y0),  out = Y0 + c_l L                      (c_l = mu~_1 tau)
+      RKL_NEXT   out = c_mu Y_{j-1} + c_nu Y_{j-2} + (1 - c_mu - c_nu) Y0 + c_l L + c_l0 L0
+
+    with y0 = Y0, y1 = Y_{j-1}, y2 = Y_{j-2} (c_l = mu~_j tau, c_l0 = gamma~_j tau). L = 0 on the
+    two held edge layers, which keep Y0. `out` must not alias y0, y1, y2 or l0 (L is formed in
+    it first).
+    """
+    nx, ny = y0.shape[1], y0.shape[2]
+    k12 = 1.0 / 12.0
+    c_0 = 1.0 - c_mu - c_nu
+    for i in range(nx):  # the held edge layers keep Y0 (and L0 = 0 there)
+        edge_row = i < 2 or i >= nx - 2
+        for m in range(4):
+            for jj in range(ny if edge_row else 4):
+                j = jj if (edge_row or jj < 2) else ny - 4 + jj
+                out[m, i, j] = y0[m, i, j]
+                if mode == RKL_FIRST:
+                    l0[m, i, j] = 0.0
+    for i in prange(2, nx - 2):
+        cx = ix[i] * k12
+        cxx = ix[i] * ix[i] * k12
+        csx = sx[i] * k12
+        a, b, d, e = i - 2, i - 1, i + 1, i + 2
+        for j in range(_U2, uint64(ny) - _U2):
+            cy = iy[j] * k12
+            cyy = iy[j] * iy[j] * k12
+            csy = sy[j] * k12
+            ja, jb, jd, je = j - _U2, j - _U1, j + _U1, j + _U2
+            u0, v0, div_tx, div_ty, phi, heat = _viscous_terms(
+                prim, dy, i, j, a, b, d, e, ja, jb, jd, je, cx, cxx, csx, cy, cyy, csy, mu, kappa
+            )
+            out[1, i, j] = div_tx
+            out[2, i, j] = div_ty
+            out[3, i, j] = u0 * div_tx + v0 * div_ty + phi + heat
+        for j in range(_U2, uint64(ny) - _U2):
+            out[0, i, j] = y0[0, i, j]
+        # the stage update of row i, L sitting in out[1:4, i] (branch-free loops that vectorise)
+        for m in range(1, 4):
+            if mode == RKL_FIRST:
+                for j in range(_U2, uint64(ny) - _U2):
+                    r = out[m, i, j]
+                    l0[m, i, j] = r
+                    out[m, i, j] = y0[m, i, j] + c_l * r
+            else:
+                for j in range(_U2, uint64(ny) - _U2):
+                    out[m, i, j] = (
+                        c_mu * y1[m, i, j]
+                        + c_nu * y2[m, i, j]
+                        + c_0 * y0[m, i, j]
+                        + c_l * out[m, i, j]
+                        + c_l0 * l0[m, i, j]
+                    )
 
 
 @njit(**_OPTS)

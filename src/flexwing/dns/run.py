@@ -117,6 +117,9 @@ def _common_attrs(case: dict, solver) -> dict:
         sponge_strength=case["numerics"]["sponge_strength"],
         cfl=case["time"]["cfl"],
         fourier=case["time"]["fourier"],
+        viscous_scheme=case["time"]["viscous"],
+        step_independent=int(case["numerics"]["step_independent"]),
+        blend_time=solver.blend_time,
         case_yaml=case_yaml(case),
         bdim_order=b["bdim_order"],
         scheme=(
@@ -461,6 +464,7 @@ def run_forced(case: dict, out, baseflow, *, log=None, checkpoint_path=None):
         t_fine=tm["t_fine"],
         t_end=tm["t_end"],
         steps=solver.step_count,
+        rkl_stages_max=solver.rkl_stages_max,
         wall_time_s=wall,
         cell_steps_per_s=solver.step_count * solver.grid.nx * solver.grid.ny / max(wall, 1e-9),
     )

@@ -1,0 +1,237 @@
+"""RKL2 super-time-stepping of the viscous terms (solver viscous="rkl2") and the step-independent
+blend: the coefficients against the method's own properties (Meyer, Balsara & Aslam 2014), the
+viscous kernel against the full right-hand side, the spectral radius of the discrete viscous
+operator against the bound that sets the stage count, and a parabolic-only run at the limit."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from flexwing.dns import kernels as K
+from flexwing.dns.case import validate_case
+from flexwing.dns.setup import build_gas, build_grid
+from flexwing.dns.solver import FE_FOURIER_LIMIT, Solver, rkl2_coefficients, rkl2_stages
+
+
+def _amplification(s: int, z: complex) -> complex:
+    """R(z) of s RKL2 stages for dy/dt = lambda y, z = lambda tau."""
+    y0 = 1.0 + 0j
+    prev2 = prev1 = y0
+    for j, (mu, nu, mu_t, gamma_t, _) in enumerate(rkl2_coefficients(s), start=1):
+        if j == 1:
+            y = y0 + mu_t * z * y0
+        else:
+            y = mu * prev1 + nu * prev2 + (1 - mu - nu) * y0 + mu_t * z * prev1 + gamma_t * z * y0
+        prev2, prev1 = prev1, y
+    return prev1
+
+
+@pytest.mark.parametrize("s", [3, 5, 9, 15])
+def test_rkl2_is_second_order_and_stable_on_its_interval(s):
+    """|R(z)| <= 1 on [-(s^2 + s - 2)/2, 0] (twice the forward-Euler interval times
+    (s^2 + s - 2)/4), R(z) = e^z + O(z^3), and the last stage sits at the end of the step."""
+    beta = (s * s + s - 2) / 2.0
+    z = -np.linspace(0.0, beta, 2001)
+    R = np.array([_amplification(s, zi) for zi in z])
+    assert np.max(np.abs(R)) <= 1.0 + 1e-12
+    for h in (1e-2, 5e-3):
+        err = abs(_amplification(s, -h) - np.exp(-h))
+        assert err < 0.5 * h**3  # third-order local error: a second-order method
+    assert rkl2_coefficients(s)[-1][4] == pytest.approx(1.0, abs=1e-12)
+    c = [row[4] for row in rkl2_coefficients(s)]
+    assert all(0.0 < a < b for a, b in zip(c, c[1:], strict=False))  # stage times increase
+
+
+def test_stage_count_is_the_smallest_odd_one_that_covers_the_step():
+    for ratio in (0.1, 1.0, 2.5, 7.0, 7.01, 50.0, 500.0):
+        s = rkl2_stages(ratio)
+        assert s % 2 == 1 and s >= 3
+        assert (s * s + s - 2) / 4 >= ratio
+        assert s == 3 or ((s - 2) ** 2 + (s - 2) - 2) / 4 < ratio
+
+
+def _small_solver(**time):
+    """A solver on a small stretched grid without a body (the free stream is steady)."""
+    case = validate_case(
+        {
+            "flow": {"mach": 0.2, "reynolds": 100.0},
+            "grid": {"extent": 3.0, "nx": 20, "ny": 18, "dx_min": 0.05},
+            "numerics": {"sponge_width": 0.0},
+            "time": {"t_end": 1.0, **time},
+        }
+    )
+    return Solver(build_grid(case), build_gas(case))
+
+
+def _viscous_L(s, q):
+    g, gas = s.grid, s.gas
+    prim, dy = np.empty_like(q), np.zeros((2, *q.shape[1:]))
+    K.primitives(q, prim, gas.gamma - 1.0, gas.R)
+    K.y_derivatives(prim, dy, g.iy)
+    out, l0 = np.zeros_like(q), np.zeros_like(q)
+    K.viscous_stage(prim, dy, out, q, q, q, l0, g.ix, g.iy, g.sx, g.sy, gas.mu, gas.kappa,
+                    0.0, 0.0, 1.0, 0.0, K.RKL_FIRST)  # fmt: skip
+    return l0, out, prim, dy
+
+
+def test_viscous_stage_is_the_viscous_part_of_the_right_hand_side():
+    """L of the RKL2 kernel = full right-hand side - inviscid one (mu = kappa = 0), to
+    round-off; its first stage writes Y0 + c L; density and the held edges are untouched."""
+    s = _small_solver()
+    rng = np.random.default_rng(1)
+    q = s.q.copy()
+    q[1:] += 1e-3 * rng.standard_normal(q[1:].shape)
+    L, out, prim, dy = _viscous_L(s, q)
+    g, gas = s.grid, s.gas
+    full, inv = np.zeros_like(q), np.zeros_like(q)
+    args = (g.ix, g.iy, g.sx, g.sy, s.sigx, s.sigy, s.q_inf)
+    K.rhs_stage(q, prim, dy, full, full, full, *args, gas.mu, gas.kappa, 0, 0, K.RHS_ONLY, None)
+    K.rhs_stage(q, prim, dy, inv, inv, inv, *args, 0.0, 0.0, 0, 0, K.RHS_ONLY, None)
+    scale = np.abs(L).max()
+    assert scale > 0
+    np.testing.assert_allclose(L[:, 2:-2, 2:-2], (full - inv)[:, 2:-2, 2:-2], atol=1e-12 * scale)
+    assert np.all(L[0] == 0.0)
+    np.testing.assert_array_equal(out[0], q[0])
+    np.testing.assert_array_equal(out[:, :2], q[:, :2])
+    np.testing.assert_allclose(out[:, 2:-2, 2:-2], (q + L)[:, 2:-2, 2:-2], rtol=1e-15, atol=1e-15)
+
+
+def _jacobian(s, q, h=1e-7):
+    """dL/dq by central differences (L is the viscous operator of the RKL2 kernel)."""
+    n = q.size
+    J = np.empty((n, n))
+    flat = q.ravel()
+    for k in range(n):
+        e = flat.copy()
+        e[k] += h
+        lp = _viscous_L(s, e.reshape(q.shape))[0].ravel()
+        e[k] -= 2 * h
+        lm = _viscous_L(s, e.reshape(q.shape))[0].ravel()
+        J[:, k] = (lp - lm) / (2 * h)
+    return J
+
+
+def test_viscous_operator_spectral_radius_is_within_the_stage_count_bound():
+    """The eigenvalues of the discrete viscous operator (linearised about the free stream on a
+    stretched grid: narrow D2, cross terms by D1 D1, stretching terms, heat conduction) lie in
+    the left half-plane and within (16/3) nu_eff (1/dx^2 + 1/dy^2), the bound behind the stage
+    count's forward-Euler step 0.375 / rate. Measured: spectral radius 0.85 of the bound,
+    largest |Im| / |Re| 0.05."""
+    s = _small_solver()
+    lam = np.linalg.eigvals(_jacobian(s, s.q.copy()))
+    _, rv, _ = s.rates()
+    bound = 2.0 / FE_FOURIER_LIMIT * rv  # (16/3) rv
+    radius = np.max(np.abs(lam))
+    print(f"spectral radius {radius:.4g}, bound {bound:.4g}, ratio {radius / bound:.3f}")
+    assert radius <= bound
+    assert radius >= 0.5 * bound  # the bound is not loose
+    assert np.max(lam.real) <= 1e-8 * radius
+    big = np.abs(lam) > 0.1 * radius
+    assert np.max(np.abs(lam.imag[big]) / np.abs(lam.real[big])) < 0.2
+
+
+def test_parabolic_run_at_the_limit_decays_and_one_stage_fewer_grows():
+    """Viscous terms alone (RKL2 sub-steps, no body, no filter): at 0.95 of the step that s
+    stages allow by the bound, a random velocity and temperature field decays; with s - 1
+    stages (whose interval is shorter) the same sub-step amplifies it."""
+    s_solver = _small_solver()
+    _, rv, _ = s_solver.rates()
+    tau_fe = FE_FOURIER_LIMIT / rv
+    s = 5
+    tau = 0.95 * tau_fe * (s * s + s - 2) / 4
+    rng = np.random.default_rng(2)
+    base = s_solver.q.copy()
+    pert = np.zeros_like(base)
+    pert[1:] = 1e-6 * rng.standard_normal(base[1:].shape)
+    pert[:, :2] = pert[:, -2:] = pert[:, :, :2] = pert[:, :, -2:] = 0.0
+
+    def growth(stages, n=60):
+        sol = _small_solver()
+        sol.q[:] = base + pert
+        for _ in range(n):
+            sol._rkl2(tau, stages)
+        return np.linalg.norm(sol.q - base) / np.linalg.norm(pert)
+
+    stable, unstable = growth(s), growth(s - 1)
+    print(f"norm ratio after 60 sub-steps: {s} stages {stable:.3g}, {s - 1} stages {unstable:.3g}")
+    assert stable < 1.0
+    assert unstable > 1e3
+
+
+# ---- physics: the step-independent blend, and RKL2 against the explicit scheme
+
+
+def _plate_case(nx, ny, dx, extent, inputs, si=True, residual=1e-6, **time):
+    """The plate on a small grid; `time` is the case's time block."""
+    return {
+        "flow": {"mach": 0.2, "reynolds": 100.0},
+        "grid": {"extent": extent, "nx": nx, "ny": ny, "dx_min": dx},
+        "numerics": {"sponge_width": extent / 6, "step_independent": si},
+        "inputs": inputs,
+        "time": time,
+        "baseflow": {"residual_tol": residual, "t_max": 200.0},
+        "run": {"progress_seconds": 1e4},
+    }
+
+
+HALF = {"cfl": 0.6, "fourier": 0.2}  # half the default step (cfl 1.2, fourier 0.4)
+MODE1_HELD = {"mode1": {"kind": "constant", "value": 0.0017453}}
+
+
+@pytest.mark.physics
+@pytest.mark.parametrize(
+    "grid, stage_blend_change",
+    [((64, 56, 0.04, 10.0), 0.0188), ((96, 80, 0.02, 6.0), None)],
+    ids=["64x56", "96x80"],
+)
+def test_step_independent_steady_lift_does_not_move_when_the_step_is_halved(
+    grid, stage_blend_change, tmp_path
+):
+    """numerics.step_independent: the mode-1 steady lift per unit W on a fixed grid moves by
+    less than 0.3 % (the target) when the step is halved; reference: the same pair of runs
+    with the stage blend, which moves by 1.9 % on the 64 x 56 grid (the blend's leak
+    mu0 dt r and the filter per step). Measured: -5e-5 (64 x 56)."""
+    from flexwing.dns.run import run_steady
+    from flexwing.steady import steady_coefficients
+
+    def lift(si, **time):
+        case = validate_case(_plate_case(*grid, MODE1_HELD, si=si, **time))
+        name = f"si{int(si)}_{time.get('cfl', 1.2)}.nc"
+        return steady_coefficients(run_steady(case, tmp_path / name))["coefficient"]
+
+    full, half = lift(True), lift(True, **HALF)
+    print(f"step-independent: {full:.6f} / {half:.6f} ({half / full - 1:+.2e})")
+    assert half == pytest.approx(full, rel=3e-3)
+    if stage_blend_change is not None:
+        a, b = lift(False), lift(False, **HALF)
+        print(f"stage blend: {a:.6f} / {b:.6f} ({b / a - 1:+.2e})")
+        assert b / a - 1 == pytest.approx(stage_blend_change, rel=0.2)
+
+
+@pytest.mark.physics
+def test_rkl2_pulse_matches_the_explicit_run_and_neither_moves_with_the_step(tmp_path):
+    """The mode-1 pulse (Brunton's ramp, to t = 3) with the step-independent blend: RKL2 (the
+    viscous terms Strang-split and super-time-stepped) against the fully explicit run at its
+    own stable step, C_L(t) within 0.5 % (L2 over the record, and at the peak); the explicit
+    run with half the step within 0.3 %. Measured on 96 x 80 (dx_min 0.02): RKL2 0.24 % (L2),
+    0.03 % (peak); half step 0.03 %."""
+    from flexwing.dns.run import run_baseflow, run_forced
+
+    grid = (96, 80, 0.02, 6.0)
+    pulse = {"mode1": {"kind": "linear_ramp", "w_max": 0.0017453, "a": 100.0, "t1": 0.05,
+                       "t2": 0.06}}  # fmt: skip
+    out = {"t_end": 3.0, "dt_output": 0.01, "dt_output_fine": 0.002, "t_fine": 0.4}
+    base = tmp_path / "base.nc"
+    run_baseflow(validate_case(_plate_case(*grid, {}, residual=1e-4, **out)), base)
+    cl = {}
+    for name, time in {"explicit": {}, "half": HALF, "rkl2": {"viscous": "rkl2"}}.items():
+        case = validate_case(_plate_case(*grid, pulse, **out, **time))
+        cl[name] = run_forced(case, tmp_path / f"{name}.nc", base)["cl"].values
+    ref = cl["explicit"]
+    peak = int(np.argmax(np.abs(ref)))
+    for name, tol in (("rkl2", 5e-3), ("half", 3e-3)):
+        err = np.linalg.norm(cl[name] - ref) / np.linalg.norm(ref)
+        print(f"{name}: L2 {err:.2e}, peak {cl[name][peak] / ref[peak] - 1:+.2e}")
+        assert err < tol
+        assert cl[name][peak] == pytest.approx(ref[peak], rel=tol)
