@@ -50,7 +50,6 @@ REF_CFL, REF_FOURIER = 1.2, 0.4  # the defaults: they set the step-independent b
 VISCOUS_SCHEMES = ("explicit", "rkl2")
 
 
-
 def rkl2_stages(tau_ratio: float) -> int:
     """The smallest odd s >= 3 with (s^2 + s - 2) / 4 >= tau_ratio = tau / tau_FE (RKL2's
     stability bound on the negative real axis)."""
