@@ -8,10 +8,14 @@ Prints, for a default-sized grid:
   * the bytes one cell-step must move (array passes counted from the kernels) and the fraction
     of the triad bandwidth limit reached;
   * the speed-up of the numba right-hand side over the plain-numpy oracle (reference.rhs_numpy);
-  * peak memory; projected wall time of one paper-resolution pulse run and of a default one.
+  * peak memory; projected wall time of one paper-resolution pulse run and of a default one;
+  * the viscous/acoustic step ratio at the paper's grid, the RKL2 stages a step needs there
+    (time.viscous: rkl2), the measured cost of such a step here, and the paper pulse's
+    projected wall time with it.
 Last line, machine-readable:
   RESULT cell_steps_per_s_1t=... cell_steps_per_s_all=... triad_GBps=... roofline_fraction=...
-  numpy_speedup=... cell_steps_per_s_local=...
+  numpy_speedup=... cell_steps_per_s_local=... paper_pulse_hours=... rkl_stages=...
+  paper_pulse_hours_rkl2=...
 
 Usage: python benchmarks/dns_throughput.py [--nx 200 --ny 160 --steps 60]
 The step rates are the best of 5 timed blocks (the median is printed beside it).
@@ -33,7 +37,13 @@ from flexwing.dns.case import stability_rates, validate_case
 from flexwing.dns.gas import Gas
 from flexwing.dns.grid import plate_grid
 from flexwing.dns.reference import rhs_numpy
-from flexwing.dns.solver import CFL_LIMIT, FOURIER_LIMIT, Solver
+from flexwing.dns.solver import (
+    CFL_LIMIT,
+    FE_FOURIER_LIMIT,
+    FOURIER_LIMIT,
+    Solver,
+    rkl2_stages,
+)
 from flexwing.maneuvers import maneuver_from_dict
 
 # arrays of float64 read + written per cell, counted from the kernels (see solver.step):
@@ -62,12 +72,15 @@ def triad_bandwidth(n=20_000_000, repeats=10) -> float:
     return 3 * 8 * n / best / 1e9
 
 
-def make_solver(nx, ny, dx_min, extent, bdim_order=1):
+def make_solver(nx, ny, dx_min, extent, bdim_order=1, viscous="explicit"):
     grid = plate_grid(extent=extent, nx=nx, ny=ny, dx_min=dx_min)
     gas = Gas(reynolds=100.0, mach=0.2)
     sine = maneuver_from_dict({"kind": "sinusoid", "amplitude": 0.01, "omega": 2.0})
     body = PlateBody(thickness=0.009, eps=2 * grid.dx_min, inputs={"mode1": sine}, order=bdim_order)
-    s = Solver(grid, gas, body, sponge_width=extent / 6, sponge_strength=5.0, filter_sigma=0.1)
+    s = Solver(
+        grid, gas, body, sponge_width=extent / 6, sponge_strength=5.0, filter_sigma=0.1,
+        viscous=viscous,
+    )  # fmt: skip
     s.apply_body(s.q, 0.0)
     return s
 
@@ -104,6 +117,32 @@ def time_local_steps(s: Solver, steps: int, blocks: int = 5) -> float:
             s.forces()
         rates.append(steps * s.grid.nx * s.grid.ny / (time.perf_counter() - t0))
     return float(np.max(rates))
+
+
+def time_rkl2_step(s: Solver, stages: int, steps: int, blocks: int = 5) -> float:
+    """Best seconds per cell of one RKL2-split step forced to `stages` RKL2 stages per half
+    step (the stage count of another grid), stability scan and forces included."""
+    s.rkl_stage_count = lambda tau: stages  # the instance's, not the class's
+    dt = s.stable_dt()
+    s.step(dt)
+    best = np.inf
+    for _ in range(blocks):
+        t0 = time.perf_counter()
+        for _ in range(steps):
+            dt = s.stable_dt()
+            s.step(dt)
+            s.forces()
+        best = min(best, (time.perf_counter() - t0) / (steps * s.grid.nx * s.grid.ny))
+    return best
+
+
+def paper_rkl2_stages(case: dict) -> int:
+    """RKL2 stages per half step at the acoustic stable step of the case's grid (free stream)."""
+    c = validate_case(case)
+    ra, rv = stability_rates(c)
+    tau = 0.5 * c["time"]["cfl"] / ra
+    tau_fe = c["time"]["fourier"] / FOURIER_LIMIT * FE_FOURIER_LIMIT / rv
+    return rkl2_stages(tau / tau_fe)
 
 
 def numpy_speedup(s: Solver, repeats=5) -> float:
@@ -196,10 +235,24 @@ def main(argv=None):
         f"default pulse run ({args.nx}x{args.ny}, dt {dt_def:.2e}, t_end 20): "
         f"{t_def / 60:.2f} min projected (acoustic/viscous limit ratio {ratio_d:.2f})"
     )
+    stages = paper_rkl2_stages(paper)
+    sr = make_solver(args.nx, args.ny, args.dx_min, args.extent, args.bdim_order, "rkl2")
+    per_cell = time_rkl2_step(sr, stages, max(args.steps // 4, 5))
+    c = validate_case(paper)
+    ra_p, _ = stability_rates(c)
+    steps_rkl = c["time"]["t_end"] / (c["time"]["cfl"] / ra_p) + 400
+    t_rkl = steps_rkl * 409 * 460 * per_cell
+    print(
+        f"RKL2 at the paper's grid : {stages} stages per half step at the acoustic step "
+        f"{c['time']['cfl'] / ra_p:.2e}; such a step costs {1 / per_cell:.3e} cell-steps/s "
+        f"here ({nthreads} threads), {t_rkl / 3600:.2f} h for the paper pulse run "
+        f"({t_paper / t_rkl:.1f}x less than explicit)"
+    )
     print(
         f"RESULT cell_steps_per_s_1t={r1:.4e} cell_steps_per_s_all={ra:.4e} "
         f"triad_GBps={bw:.3f} roofline_fraction={frac:.3f} numpy_speedup={sp:.2f} "
-        f"cell_steps_per_s_local={rl:.4e}"
+        f"cell_steps_per_s_local={rl:.4e} paper_pulse_hours={t_paper / 3600:.3f} "
+        f"rkl_stages={stages} paper_pulse_hours_rkl2={t_rkl / 3600:.3f}"
     )
 
 

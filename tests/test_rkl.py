@@ -182,7 +182,7 @@ MODE1_HELD = {"mode1": {"kind": "constant", "value": 0.0017453}}
 @pytest.mark.physics
 @pytest.mark.parametrize(
     "grid, stage_blend_change",
-    [((64, 56, 0.04, 10.0), 0.0188), ((96, 80, 0.02, 6.0), None)],
+    [((64, 56, 0.04, 10.0), 0.0188), ((96, 80, 0.025, 10.0), None)],
     ids=["64x56", "96x80"],
 )
 def test_step_independent_steady_lift_does_not_move_when_the_step_is_halved(
@@ -191,7 +191,7 @@ def test_step_independent_steady_lift_does_not_move_when_the_step_is_halved(
     """numerics.step_independent: the mode-1 steady lift per unit W on a fixed grid moves by
     less than 0.3 % (the target) when the step is halved; reference: the same pair of runs
     with the stage blend, which moves by 1.9 % on the 64 x 56 grid (the blend's leak
-    mu0 dt r and the filter per step). Measured: -5e-5 (64 x 56)."""
+    mu0 dt r and the filter per step). Measured: -5e-5 (64 x 56), +5e-4 (96 x 80)."""
     from flexwing.dns.run import run_steady
     from flexwing.steady import steady_coefficients
 
