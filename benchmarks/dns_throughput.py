@@ -119,21 +119,11 @@ def time_local_steps(s: Solver, steps: int, blocks: int = 5) -> float:
     return float(np.max(rates))
 
 
-def time_rkl2_step(s: Solver, stages: int, steps: int, blocks: int = 5) -> float:
-    """Best seconds per cell of one RKL2-split step forced to `stages` RKL2 stages per half
-    step (the stage count of another grid), stability scan and forces included."""
+def time_rkl2_step(s: Solver, stages: int, steps: int) -> float:
+    """Best seconds per cell of one RKL2-split step (`time_steps`) forced to `stages` RKL2
+    stages per half step (the stage count of another grid)."""
     s.rkl_stage_count = lambda tau: stages  # the instance's, not the class's
-    dt = s.stable_dt()
-    s.step(dt)
-    best = np.inf
-    for _ in range(blocks):
-        t0 = time.perf_counter()
-        for _ in range(steps):
-            dt = s.stable_dt()
-            s.step(dt)
-            s.forces()
-        best = min(best, (time.perf_counter() - t0) / (steps * s.grid.nx * s.grid.ny))
-    return best
+    return 1.0 / time_steps(s, steps)[0]
 
 
 def paper_rkl2_stages(case: dict) -> int:
