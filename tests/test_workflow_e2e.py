@@ -194,3 +194,10 @@ def test_steady_lift_with_grid_sequencing(tmp_path):
     assert not (tmp_path / "results/tables/steady_lift.csv").exists()
     assert list(table["input"]) == ["mode1"]
     assert "c_iterative_change" in table.columns
+    # the report renders the study's caption (its name and Mach number from the study)
+    proc = snakemake(
+        tmp_path, "steady_lift", "--report", "results/report.html", "--config", study,
+        "steady_lift={studies: [seq]}",
+    )  # fmt: skip
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    assert (tmp_path / "results/report.html").stat().st_size > 0
