@@ -227,7 +227,9 @@ def main(argv=None):
     )
     stages = paper_rkl2_stages(paper)
     sr = make_solver(args.nx, args.ny, args.dx_min, args.extent, args.bdim_order, "rkl2")
-    per_cell = time_rkl2_step(sr, stages, max(args.steps // 4, 5))
+    # twice: the first call's blocks still meet the split step's first compilations and
+    # allocations (measured 4.7e6 against 6.4-6.6e6 cell-steps/s after them)
+    per_cell = min(time_rkl2_step(sr, stages, max(args.steps // 4, 5)) for _ in range(2))
     c = validate_case(paper)
     ra_p, _ = stability_rates(c)
     steps_rkl = c["time"]["t_end"] / (c["time"]["cfl"] / ra_p) + 400

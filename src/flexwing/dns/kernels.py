@@ -183,6 +183,8 @@ def rhs_stage(q, prim, dy, out, q0, acc, ix, iy, sx, sy, sigx, sigy, qinf, mu, k
       RK_FIRST   acc = q0 + c_acc r,  out = q0 + c_stage r
       RK_MIDDLE  acc += c_acc r,      out = q0 + c_stage r
       RK_LAST    out = acc + c_acc r
+    mu = kappa = None compiles the inviscid specialisation (no viscous or heat-conduction terms:
+    the RK4 part of an RKL2-split step); numba prunes the branch as for tau.
     With `tau` (an (nx, ny) field of local time steps) every r is scaled by tau[i, j]: c_stage and
     c_acc are then the RK4 fractions of the step (1/2, 1/6, ...), the local time stepping of
     steady runs.  tau=None compiles a separate specialisation without the field (numba prunes
@@ -245,22 +247,28 @@ def rhs_stage(q, prim, dy, out, q0, acc, ix, iy, sx, sy, sigx, sigy, qinf, mu, k
                 + 8.0 * (q[3, i, jd] + prim[2, i, jd]) * prim[1, i, jd]
                 - (q[3, i, je] + prim[2, i, je]) * prim[1, i, je]
             )
-            u0, v0, div_tx, div_ty, phi, heat = _viscous_terms(
-                prim, dy, i, j, a, b, d, e, ja, jb, jd, je, cx, cxx, csx, cy, cyy, csy, mu, kappa
-            )
             sg = sgx if sgx > sigy[j] else sigy[j]
             out[0, i, j] = -cx * f0 - cy * g0 - sg * (q[0, i, j] - qinf[0])
-            out[1, i, j] = -cx * f1 - cy * g1 + div_tx - sg * (q[1, i, j] - qinf[1])
-            out[2, i, j] = -cx * f2 - cy * g2 + div_ty - sg * (q[2, i, j] - qinf[2])
-            out[3, i, j] = (
-                -cx * f3
-                - cy * g3
-                + u0 * div_tx
-                + v0 * div_ty
-                + phi
-                + heat
-                - sg * (q[3, i, j] - qinf[3])
-            )
+            if mu is None:  # the inviscid part of a split step: a specialisation without them
+                out[1, i, j] = -cx * f1 - cy * g1 - sg * (q[1, i, j] - qinf[1])
+                out[2, i, j] = -cx * f2 - cy * g2 - sg * (q[2, i, j] - qinf[2])
+                out[3, i, j] = -cx * f3 - cy * g3 - sg * (q[3, i, j] - qinf[3])
+            else:
+                u0, v0, div_tx, div_ty, phi, heat = _viscous_terms(
+                    prim, dy, i, j, a, b, d, e, ja, jb, jd, je, cx, cxx, csx, cy, cyy, csy, mu,
+                    kappa,
+                )  # fmt: skip
+                out[1, i, j] = -cx * f1 - cy * g1 + div_tx - sg * (q[1, i, j] - qinf[1])
+                out[2, i, j] = -cx * f2 - cy * g2 + div_ty - sg * (q[2, i, j] - qinf[2])
+                out[3, i, j] = (
+                    -cx * f3
+                    - cy * g3
+                    + u0 * div_tx
+                    + v0 * div_ty
+                    + phi
+                    + heat
+                    - sg * (q[3, i, j] - qinf[3])
+                )
         # the RK4 update of row i: r sits in out[:, i] (in L1) and is replaced by the stage state
         # (branch-free loops that vectorise)
         for m in range(4):

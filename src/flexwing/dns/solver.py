@@ -349,7 +349,7 @@ class Solver:
         if self.viscous == "rkl2" and tau is None:
             s = self.rkl_stage_count(0.5 * dt)
             self._rkl2(0.5 * dt, s)
-            self._rk4(dt, t, None, 0.0, 0.0)
+            self._rk4(dt, t, None, None, None)  # the inviscid specialisation of rhs_stage
             self._rkl2(0.5 * dt, s)
             full = self._geometry(t + dt)
         else:
@@ -367,7 +367,7 @@ class Solver:
 
     def _rk4(self, dt: float, t: float, tau, mu: float, kappa: float):
         """The four RK4 stages from q at time t into q, each blended at its time (viscosity mu
-        and conductivity kappa: the gas's, or 0 for the inviscid part of a split step).
+        and conductivity kappa: the gas's, or None for the inviscid part of a split step).
         Returns the blend geometry at t + dt (for the step's last blend)."""
         q, b, c = self.q, self._b, self._c
         # the body geometry of the two stage times first: the kernels then follow each other
