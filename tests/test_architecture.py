@@ -100,6 +100,7 @@ def test_the_graph_is_read():
         ("flexwing.rom", ["flexwing.sysid", "flexwing.dns", "flexwing.validation"]),
         ("flexwing.sysid", ["flexwing.dns", "flexwing.validation", "flexwing.plots"]),
         ("flexwing.control", ["flexwing.sysid", "flexwing.dns", "flexwing.plots"]),
+        ("flexwing.reduction", ["flexwing.sysid", "flexwing.dns", "flexwing.plots"]),
         ("flexwing.validation", ["flexwing.sysid", "flexwing.dns", "flexwing.plots"]),
         (
             "flexwing.plots",

@@ -63,6 +63,12 @@ def test_command_line_override():
     check(counts, {"baseflow": 2, "pulse": 6, "rom": 2})
 
 
+def test_control_target_reduces_every_mode_model():
+    counts = job_counts("control")
+    check(counts, {"model_reduction": 3, "control": 1, "identify": 3, "bode": 3})
+    assert "rom_summary" not in counts
+
+
 def test_grid_convergence_target():
     counts = job_counts("grid_convergence")
     check(counts, {"grid_baseflow": 3, "grid_pulse": 3, "grid_convergence": 1})

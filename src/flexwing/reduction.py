@@ -1,0 +1,146 @@
+"""Models fit for control: balanced truncation of an identified model's transient part.
+
+The identified eq. 5 models have order 19-20 with many zeros at |s| > 50, where the models were
+never validated. :func:`balanced_truncation` reduces the stable transient (A, B, C) of a
+:class:`~flexwing.model.PulseModel` by the square-root method (Gramians from scipy's Lyapunov
+solver, no slycot): C_W, C_Wdot and C_Wddot are kept, so the quasi-steady and added-mass lift
+are exact at every order. :func:`reduction_table` measures, order by order, what the reduction
+costs against the DNS the full model was validated on (the pulse, the sine runs' Bode points),
+and :func:`smallest_order` picks the smallest order within the validation targets.
+
+For a stable system the H-infinity error of the transient is at most twice the sum of the
+discarded Hankel singular values (Glover 1984); the tests check it.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import replace
+
+import numpy as np
+import pandas as pd
+import scipy.linalg as sla
+import xarray as xr
+
+from .control import transmission_zeros
+from .lti import wrap_degrees
+from .model import PulseModel
+from .rom import frequency_response, relative_l2_error, simulate
+
+__all__ = [
+    "hankel_singular_values",
+    "balanced_truncation",
+    "reduce_model",
+    "reduction_table",
+    "smallest_order",
+]
+
+
+def _sqrt_factor(W: np.ndarray) -> np.ndarray:
+    """L with L L^T = W for a symmetric positive semi-definite W (eigenvalues clipped at 0)."""
+    W = 0.5 * (W + W.T)
+    lam, U = np.linalg.eigh(W)
+    return U * np.sqrt(np.clip(lam, 0.0, None))
+
+
+def _gramian_factors(A, B, C):
+    if np.max(np.linalg.eigvals(A).real) >= 0.0:
+        raise ValueError("balanced truncation needs a stable transient (all poles Re < 0)")
+    Wc = sla.solve_continuous_lyapunov(A, -B @ B.T)
+    Wo = sla.solve_continuous_lyapunov(A.T, -C.T @ C)
+    return _sqrt_factor(Wc), _sqrt_factor(Wo)
+
+
+def hankel_singular_values(A, B, C) -> np.ndarray:
+    """Hankel singular values of the stable system (A, B, C), descending."""
+    Lc, Lo = _gramian_factors(*(np.atleast_2d(np.asarray(M, float)) for M in (A, B, C)))
+    return np.linalg.svd(Lo.T @ Lc, compute_uv=False)
+
+
+def balanced_truncation(A, B, C, order: int):
+    """(Ar, Br, Cr, hsv): the balanced realisation of (A, B, C) truncated to `order` states
+    (square-root method) and the Hankel singular values of the full system."""
+    A, B, C = (np.atleast_2d(np.asarray(M, float)) for M in (A, B, C))
+    n = A.shape[0]
+    if not 1 <= order <= n:
+        raise ValueError(f"order must be in 1..{n}, got {order}")
+    Lc, Lo = _gramian_factors(A, B, C)
+    U, s, Vt = np.linalg.svd(Lo.T @ Lc)
+    if s[order - 1] <= 1e-14 * s[0]:
+        raise ValueError(f"order {order} keeps a state of Hankel singular value {s[order - 1]:.2e}")
+    sr = 1.0 / np.sqrt(s[:order])
+    T = Lc @ Vt[:order].T * sr  # balancing transformation (n, r)
+    Ti = (sr[:, None] * U[:, :order].T) @ Lo.T  # its left inverse (r, n)
+    return Ti @ A @ T, Ti @ B, C @ T, s
+
+
+def reduce_model(model: PulseModel, order: int) -> PulseModel:
+    """The PulseModel with its transient reduced to `order` states by balanced truncation;
+    C_W, C_Wdot and C_Wddot unchanged."""
+    Ar, Br, Cr, hsv = balanced_truncation(model.A, model.B, model.C, order)
+    diag = dict(model.diagnostics)
+    diag["reduced_from_order"] = int(model.order)
+    diag["hsv_discarded_sum"] = float(np.sum(hsv[order:]))
+    return replace(
+        model,
+        A=Ar,
+        B=Br,
+        C=Cr,
+        hsv=hsv,
+        order=order,
+        order_reason=f"balanced truncation of the order-{model.order} identified model to {order}",
+        diagnostics=diag,
+    )
+
+
+def _input_arrays(ds: xr.Dataset, label: str):
+    return tuple(np.asarray(ds[v].sel(input=label).values, float) for v in ("W", "W_dot", "W_ddot"))
+
+
+def reduction_table(
+    model: PulseModel, pulse: xr.Dataset, bode: xr.Dataset | None = None, orders=None
+) -> pd.DataFrame:
+    """Per order: the pulse error e (relative L2 against the DNS pulse `pulse`, a run file with
+    cl and the input's W, W_dot, W_ddot), the largest Bode magnitude error and phase error
+    against the sine-DNS points of `bode` (validation.bode_dataset, its `wrt`), the number of
+    right-half-plane zeros and the discarded Hankel singular values. The full order is the
+    last row."""
+    label = model.input
+    t = np.asarray(pulse["time"].values, float)
+    cl = np.asarray(pulse["cl"].values, float)
+    W = _input_arrays(pulse, label)
+    orders = list(range(1, model.order + 1)) if orders is None else list(orders)
+    rows = []
+    for r in orders:
+        m = model if r == model.order else reduce_model(model, r)
+        row = {
+            "input": label,
+            "order": r,
+            "pulse_error": relative_l2_error(cl, simulate(m, t, {label: W})),
+            "hsv_discarded_sum": float(np.sum(m.hsv[r:])) if r < model.order else 0.0,
+        }
+        if bode is not None:
+            om = np.asarray(bode["omega"].values, float)
+            mag, ph = frequency_response(m, om, wrt=bode.attrs.get("wrt", "W"))
+            dmag = np.asarray(bode["dns_magnitude"].values, float)
+            dph = np.asarray(bode["dns_phase"].values, float)
+            row["bode_mag_err_max"] = float(np.max(np.abs(dmag / mag - 1.0)))
+            row["bode_phase_err_deg_max"] = float(np.max(np.abs(wrap_degrees(dph - ph))))
+        z = transmission_zeros(m)
+        rhp = z[z.real > 1e-9 * np.maximum(1.0, np.abs(z))]
+        row["n_rhp_zeros"] = int(rhp.size)
+        row["rhp_zeros"] = " ".join(f"{complex(v):.4g}" for v in rhp)
+        rows.append(row)
+    return pd.DataFrame.from_records(rows)
+
+
+def smallest_order(table: pd.DataFrame, thresholds: Mapping[str, float]) -> int:
+    """The smallest order of `table` whose pulse error is within thresholds["pulse_error_max"]
+    and whose Bode errors are within bode_magnitude_rel_max and bode_phase_deg_max (the
+    validation block of the config); the full order if none is."""
+    ok = table["pulse_error"] <= thresholds["pulse_error_max"]
+    if "bode_mag_err_max" in table:
+        ok &= table["bode_mag_err_max"] <= thresholds["bode_magnitude_rel_max"]
+        ok &= table["bode_phase_err_deg_max"] <= thresholds["bode_phase_deg_max"]
+    good = table.loc[ok, "order"]
+    return int(good.min()) if len(good) else int(table["order"].max())

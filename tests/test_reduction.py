@@ -1,0 +1,110 @@
+"""flexwing.reduction: balanced truncation of the identified models' transient part, checked
+against the Gramians directly and against Glover's H-infinity error bound; the order table
+against known-answer data (synthetic, not DNS)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import scipy.linalg as sla
+from conftest import compressible_truth, response_dataset
+
+from flexwing.maneuvers import LinearRamp
+from flexwing.model import PulseModel
+from flexwing.reduction import (
+    balanced_truncation,
+    hankel_singular_values,
+    reduce_model,
+    reduction_table,
+    smallest_order,
+)
+from flexwing.sysid import identify_pulse
+
+
+def _random_stable(n=8, seed=4):
+    rng = np.random.default_rng(seed)
+    poles = -np.logspace(-1, 1.5, n)
+    V = rng.standard_normal((n, n))
+    A = V @ np.diag(poles) @ np.linalg.inv(V)
+    return A, rng.standard_normal((n, 1)), rng.standard_normal((1, n))
+
+
+def _tf(A, B, C, w):
+    n = A.shape[0]
+    return np.array([(C @ np.linalg.solve(1j * wi * np.eye(n) - A, B)).item() for wi in w])
+
+
+def test_hankel_singular_values_are_those_of_the_gramians():
+    A, B, C = _random_stable()
+    Wc = sla.solve_continuous_lyapunov(A, -B @ B.T)
+    Wo = sla.solve_continuous_lyapunov(A.T, -C.T @ C)
+    ref = np.sort(np.sqrt(np.abs(np.linalg.eigvals(Wc @ Wo))))[::-1]
+    # the reference squares the condition number (eigenvalues of the Gramians' product), so it
+    # is itself good to about 1e-7 for the smallest values here
+    np.testing.assert_allclose(hankel_singular_values(A, B, C), ref, rtol=1e-6)
+
+
+def test_truncation_error_is_within_glovers_bound_and_full_order_is_exact():
+    A, B, C = _random_stable()
+    w = np.logspace(-3, 3, 2000)
+    G = _tf(A, B, C, w)
+    for r in (1, 3, 5, 8):
+        Ar, Br, Cr, s = balanced_truncation(A, B, C, r)
+        assert np.max(np.linalg.eigvals(Ar).real) < 0  # balanced truncation keeps stability
+        err = np.max(np.abs(G - _tf(Ar, Br, Cr, w)))
+        bound = 2.0 * np.sum(s[r:])
+        assert err <= bound * (1 + 1e-6) + 1e-10
+        if r == 8:
+            assert err < 1e-9 * np.max(np.abs(G))
+    with pytest.raises(ValueError, match="stable"):
+        balanced_truncation(-A, B, C, 2)
+    with pytest.raises(ValueError, match="order"):
+        balanced_truncation(A, B, C, 9)
+
+
+@pytest.fixture(scope="module")
+def identified(pulse_grid, paper_pulse):
+    """A model identified from a known-answer compressible system (order 5-7) and its pulse."""
+    truth = compressible_truth()
+    ds = response_dataset(truth, pulse_grid, {"mode1": paper_pulse}, mach=0.2)
+    return identify_pulse(ds), ds
+
+
+def test_reduced_model_keeps_the_quasi_steady_coefficients(identified):
+    model, _ = identified
+    r = model.order - 1
+    red = reduce_model(model, r)
+    assert isinstance(red, PulseModel) and red.order == r and red.A.shape == (r, r)
+    assert (red.C_W, red.C_Wdot, red.C_Wddot) == (model.C_W, model.C_Wdot, model.C_Wddot)
+    assert red.diagnostics["reduced_from_order"] == model.order
+    assert "balanced truncation" in red.order_reason
+
+
+def test_reduction_table_measures_each_order_against_the_data(identified):
+    """Against the (noise-free) pulse the full order reproduces the data as identified, the
+    error falls with the order to the full model's, and the smallest adequate order follows
+    the threshold."""
+    model, ds = identified
+    table = reduction_table(model, ds)
+    assert list(table["order"]) == list(range(1, model.order + 1))
+    full = table["pulse_error"].iloc[-1]
+    assert full == pytest.approx(model.diagnostics["pulse_error"], rel=1e-6)
+    assert table["pulse_error"].iloc[0] > 10 * full
+    assert table["hsv_discarded_sum"].iloc[-1] == 0.0
+    r = smallest_order(table, {"pulse_error_max": 0.05})
+    assert table.loc[table["order"] == r, "pulse_error"].item() <= 0.05
+    assert all(table.loc[table["order"] < r, "pulse_error"] > 0.05)
+    assert smallest_order(table, {"pulse_error_max": 0.0}) == model.order
+    # the inverse-response zero of the truth survives at every adequate order
+    assert (table.loc[table["order"] >= r, "n_rhp_zeros"] >= 1).all()
+
+
+def test_reduced_model_simulates_like_the_full_one_on_a_slow_input(identified):
+    from flexwing.rom import relative_l2_error, simulate
+
+    model, _ = identified
+    t = np.linspace(0, 30, 3001)
+    ramp = LinearRamp(w_max=1e-3, a=5.0, t1=1.0, t2=3.0)
+    full = simulate(model, t, ramp)
+    red = simulate(reduce_model(model, max(1, model.order - 2)), t, ramp)
+    assert relative_l2_error(full, red) < 0.02

@@ -1,0 +1,33 @@
+"""Rule `model_reduction`: one model reduced by balanced truncation of its transient to the
+smallest order within the validation targets, against its own pulse DNS and sine-DNS Bode
+points; the order-vs-error table (column `chosen` marks that order) and the reduced model."""
+
+import xarray as xr
+from _common import logged
+
+from flexwing import rom
+from flexwing.ncio import write_csv_atomic
+from flexwing.reduction import reduce_model, reduction_table, smallest_order
+
+
+def main(snakemake):
+    with logged(snakemake.log[0]):
+        model = rom.load_model(snakemake.input.model)
+        with (
+            xr.open_dataset(snakemake.input.pulse) as p,
+            xr.open_dataset(snakemake.input.bode) as b,
+        ):
+            pulse, bode = p.load(), b.load()
+        table = reduction_table(model, pulse, bode)
+        order = smallest_order(table, dict(snakemake.params.thresholds))
+        table["chosen"] = table["order"] == order
+        table.insert(0, "mach", float(model.mach))
+        write_csv_atomic(table, snakemake.output.table)
+        print(table.to_string())
+        print(f"{model.input}: order {model.order} -> {order}")
+        rom.save_model(reduce_model(model, order) if order < model.order else model,
+                       snakemake.output.model)  # fmt: skip
+
+
+if __name__ == "__main__":
+    main(snakemake)  # noqa: F821
