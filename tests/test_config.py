@@ -387,3 +387,16 @@ def test_the_library_validates_configs_as_snakemake_does(tmp_path):
     theirs = copy.deepcopy(raw)
     validate(theirs, str(path))
     assert ours == theirs
+
+
+def test_new_numerics_keys_stay_out_of_the_cases_unless_set(default):
+    """time.viscous and numerics.step_independent are absent from a validated case unless set
+    (as baseflow.local_time_step and grid.align_edges), so the base-flow and checkpoint keys of
+    runs made before them do not change (a base flow keyed on them was refused by every pulse
+    restarted from it); set, they reach the case."""
+    for case in (cases.baseflow_case(default, "0.2"), cases.pulse_case(default, "0.2", "mode1")):
+        v = validate_case(case)
+        assert "viscous" not in v["time"] and "step_independent" not in v["numerics"]
+    on = load(overrides={"solver": {"viscous": "rkl2", "step_independent": True}})
+    v = validate_case(cases.pulse_case(on, "0.2", "mode1"))
+    assert v["time"]["viscous"] == "rkl2" and v["numerics"]["step_independent"] is True

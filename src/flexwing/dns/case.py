@@ -157,8 +157,10 @@ CASE_SCHEMA = {
                 "t_fine": {"type": "number", "minimum": 0, "default": 0.0},
                 # the viscous and heat-conduction terms: in the RK4 step (explicit), or
                 # Strang-split and super-time-stepped by RKL2 (`solver`), so that only the
-                # acoustic limit bounds the step; time-accurate (global-step) runs only
-                "viscous": {"enum": ["explicit", "rkl2"], "default": "explicit"},
+                # acoustic limit bounds the step; time-accurate (global-step) runs only. No
+                # default and dropped when explicit, so that the keys of earlier runs (base
+                # flows, checkpoints) do not change
+                "viscous": {"enum": ["explicit", "rkl2"]},
             },
             "default": {},
         },
@@ -171,8 +173,9 @@ CASE_SCHEMA = {
                 "sponge_strength": {"type": "number", "minimum": 0, "default": 5.0},
                 # the BDIM blend as the implicit relaxation over the grid's explicit time scale
                 # and the filter's strength per unit time: a steady state that does not depend
-                # on the step (`solver.Solver`, `bdim.blend_apply`)
-                "step_independent": {"type": "boolean", "default": False},
+                # on the step (`solver.Solver`, `bdim.blend_apply`); no default and dropped when
+                # false, as time.viscous
+                "step_independent": {"type": "boolean"},
             },
             "default": {},
         },
@@ -245,6 +248,10 @@ def validate_case(case: dict) -> dict:
     g = data["grid"]
     if g.get("align_edges") is False:
         del g["align_edges"]
+    if data["time"].get("viscous") == "explicit":
+        del data["time"]["viscous"]
+    if data["numerics"].get("step_independent") is False:
+        del data["numerics"]["step_independent"]
     ey = g["extent_y"] or g["extent"]
     if g["dx_min"] * (g["nx"] - 1) > g["extent"] * 1.0000001 and g["nx"] > 0:
         raise CaseError("case key 'grid.dx_min': nx * dx_min exceeds grid.extent")

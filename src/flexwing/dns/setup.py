@@ -50,8 +50,8 @@ def build_solver(case: dict, *, with_inputs: bool = True, q=None, t: float = 0.0
         filter_sigma=n["filter_sigma"],
         cfl=tm["cfl"],
         fourier=tm["fourier"],
-        viscous=tm["viscous"],
-        step_independent=n["step_independent"],
+        viscous=tm.get("viscous", "explicit"),
+        step_independent=n.get("step_independent", False),
         q=q,
         t=t,
     )
