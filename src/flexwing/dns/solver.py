@@ -7,7 +7,7 @@ the 6th-order filter (strength `filter_sigma` per step) and a last blend.
 `viscous="rkl2"`: the viscous and heat-conduction terms are Strang-split from the rest and
 integrated by RKL2 super-time-stepping (Meyer, Balsara & Aslam 2014): half a step of RKL2, the
 RK4 step of the inviscid terms (and the sponge), half a step of RKL2, the filter, the blend.
-Each RKL2 stage is blended too, at its own time. The number of RKL2 stages s (odd, >= 3) is the
+The RKL2 stages are not blended (`_rkl2`). The number of RKL2 stages s (odd, >= 3) is the
 smallest with tau <= tau_FE (s^2 + s - 2) / 4, tau_FE the forward-Euler step of the viscous
 operator, so only the acoustic limit bounds dt.
 
