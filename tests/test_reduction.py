@@ -99,12 +99,19 @@ def test_reduction_table_measures_each_order_against_the_data(identified):
     assert (table.loc[table["order"] >= r, "n_rhp_zeros"] >= 1).all()
 
 
-def test_reduced_model_simulates_like_the_full_one_on_a_slow_input(identified):
-    from flexwing.rom import relative_l2_error, simulate
+def test_reduced_model_lift_error_is_within_glovers_bound_in_time(identified):
+    """The lift error of every reduced order under a smooth maneuver obeys the time-domain
+    form of Glover's bound, ||C_L - C_L,r||_2 <= 2 sum(discarded HSV) ||W_ddot||_2 (the
+    quasi-steady and added-mass lift are the same in both, so the error is the transient's)."""
+    from flexwing.rom import simulate
 
     model, _ = identified
-    t = np.linspace(0, 30, 3001)
+    t = np.linspace(0, 60, 12001)
     ramp = LinearRamp(w_max=1e-3, a=5.0, t1=1.0, t2=3.0)
     full = simulate(model, t, ramp)
-    red = simulate(reduce_model(model, max(1, model.order - 2)), t, ramp)
-    assert relative_l2_error(full, red) < 0.02
+    wdd_norm = np.sqrt(np.trapezoid(ramp(t)[2] ** 2, t))
+    for r in range(1, model.order):
+        red = reduce_model(model, r)
+        err = np.sqrt(np.trapezoid((full - simulate(red, t, ramp)) ** 2, t))
+        bound = 2.0 * red.diagnostics["hsv_discarded_sum"] * wdd_norm
+        assert err <= bound * (1 + 1e-3), (r, err, bound)

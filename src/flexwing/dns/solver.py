@@ -21,6 +21,8 @@ fourier / 0.52 of it, sets the stage count instead.
 
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 
 from . import kernels as K
@@ -59,7 +61,8 @@ def rkl2_stages(tau_ratio: float) -> int:
     return s
 
 
-def rkl2_coefficients(s: int) -> list[tuple[float, float, float, float, float]]:
+@functools.lru_cache(maxsize=64)
+def rkl2_coefficients(s: int) -> tuple[tuple[float, float, float, float, float], ...]:
     """(mu_j, nu_j, mu~_j, gamma~_j, c_j) for the stages j = 1..s of RKL2 (Meyer, Balsara &
     Aslam 2014, eqs. 16-17) with b_0 = b_1 = b_2 = 1/3, b_j = (j^2 + j - 2) / (2 j (j + 1)):
 
@@ -68,7 +71,7 @@ def rkl2_coefficients(s: int) -> list[tuple[float, float, float, float, float]]:
             + gamma~_j tau L(Y_0)
 
     c_j is the stage's time as a fraction of tau (Y_j of dY/dt = 1 is Y_0 + c_j tau); c_s = 1.
-    For stage 1, mu_1 = nu_1 = gamma~_1 = 0.
+    For stage 1, mu_1 = nu_1 = gamma~_1 = 0. Cached: a run asks for the same s every step.
     """
     if s < 2:
         raise ValueError(f"RKL2 needs at least 2 stages, got {s}")
@@ -87,7 +90,7 @@ def rkl2_coefficients(s: int) -> list[tuple[float, float, float, float, float]]:
         c = mu * c_prev1 + nu * c_prev2 + mu_t + gamma_t
         out.append((mu, nu, mu_t, gamma_t, c))
         c_prev2, c_prev1 = c_prev1, c
-    return out
+    return tuple(out)
 
 
 class DivergenceError(RuntimeError):
