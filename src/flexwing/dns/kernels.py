@@ -111,6 +111,18 @@ def rhs_fused(q, prim, dy, rhs, ix, iy, sx, sy, sigx, sigy, qinf, mu, kappa):
 
 
 @njit(inline="always", **_OPTS)
+def _d1(fa, fb, fd, fe):
+    """12 h f' of the 4th-order central first derivative from f at -2, -1, +1, +2."""
+    return fa - 8.0 * fb + 8.0 * fd - fe
+
+
+@njit(inline="always", **_OPTS)
+def _d2(fa, fb, f0, fd, fe):
+    """12 h^2 f'' of the narrow 4th-order second derivative from f at -2 .. +2."""
+    return -fa + 16.0 * fb - 30.0 * f0 + 16.0 * fd - fe
+
+
+@njit(inline="always", **_OPTS)
 def _viscous_terms(prim, dy, i, j, a, b, d, e, ja, jb, jd, je,
                    cx, cxx, csx, cy, cyy, csy, mu, kappa):  # fmt: skip
     """The viscous and heat-conduction terms at node (i, j) from the primitives and the
@@ -123,40 +135,24 @@ def _viscous_terms(prim, dy, i, j, a, b, d, e, ja, jb, jd, je,
     # ---- velocity and temperature derivatives
     u0 = prim[0, i, j]
     v0 = prim[1, i, j]
-    s1u = prim[0, a, j] - 8.0 * prim[0, b, j] + 8.0 * prim[0, d, j] - prim[0, e, j]
-    s1v = prim[1, a, j] - 8.0 * prim[1, b, j] + 8.0 * prim[1, d, j] - prim[1, e, j]
-    s1T = prim[3, a, j] - 8.0 * prim[3, b, j] + 8.0 * prim[3, d, j] - prim[3, e, j]
-    s2u = -prim[0, a, j] + 16.0 * prim[0, b, j] - 30.0 * u0 + 16.0 * prim[0, d, j] - prim[0, e, j]
-    s2v = -prim[1, a, j] + 16.0 * prim[1, b, j] - 30.0 * v0 + 16.0 * prim[1, d, j] - prim[1, e, j]
-    s2T = (
-        -prim[3, a, j]
-        + 16.0 * prim[3, b, j]
-        - 30.0 * prim[3, i, j]
-        + 16.0 * prim[3, d, j]
-        - prim[3, e, j]
-    )
-    t1u = prim[0, i, ja] - 8.0 * prim[0, i, jb] + 8.0 * prim[0, i, jd] - prim[0, i, je]
-    t1v = prim[1, i, ja] - 8.0 * prim[1, i, jb] + 8.0 * prim[1, i, jd] - prim[1, i, je]
-    t1T = prim[3, i, ja] - 8.0 * prim[3, i, jb] + 8.0 * prim[3, i, jd] - prim[3, i, je]
-    t2u = (
-        -prim[0, i, ja] + 16.0 * prim[0, i, jb] - 30.0 * u0 + 16.0 * prim[0, i, jd] - prim[0, i, je]
-    )
-    t2v = (
-        -prim[1, i, ja] + 16.0 * prim[1, i, jb] - 30.0 * v0 + 16.0 * prim[1, i, jd] - prim[1, i, je]
-    )
-    t2T = (
-        -prim[3, i, ja]
-        + 16.0 * prim[3, i, jb]
-        - 30.0 * prim[3, i, j]
-        + 16.0 * prim[3, i, jd]
-        - prim[3, i, je]
-    )
+    s1u = _d1(prim[0, a, j], prim[0, b, j], prim[0, d, j], prim[0, e, j])
+    s1v = _d1(prim[1, a, j], prim[1, b, j], prim[1, d, j], prim[1, e, j])
+    s1T = _d1(prim[3, a, j], prim[3, b, j], prim[3, d, j], prim[3, e, j])
+    s2u = _d2(prim[0, a, j], prim[0, b, j], u0, prim[0, d, j], prim[0, e, j])
+    s2v = _d2(prim[1, a, j], prim[1, b, j], v0, prim[1, d, j], prim[1, e, j])
+    s2T = _d2(prim[3, a, j], prim[3, b, j], prim[3, i, j], prim[3, d, j], prim[3, e, j])
+    t1u = _d1(prim[0, i, ja], prim[0, i, jb], prim[0, i, jd], prim[0, i, je])
+    t1v = _d1(prim[1, i, ja], prim[1, i, jb], prim[1, i, jd], prim[1, i, je])
+    t1T = _d1(prim[3, i, ja], prim[3, i, jb], prim[3, i, jd], prim[3, i, je])
+    t2u = _d2(prim[0, i, ja], prim[0, i, jb], u0, prim[0, i, jd], prim[0, i, je])
+    t2v = _d2(prim[1, i, ja], prim[1, i, jb], v0, prim[1, i, jd], prim[1, i, je])
+    t2T = _d2(prim[3, i, ja], prim[3, i, jb], prim[3, i, j], prim[3, i, jd], prim[3, i, je])
     ux = cx * s1u
     vx = cx * s1v
     uy = dy[0, i, j]
     vy = dy[1, i, j]
-    uxy = cx * (dy[0, a, j] - 8.0 * dy[0, b, j] + 8.0 * dy[0, d, j] - dy[0, e, j])
-    vxy = cx * (dy[1, a, j] - 8.0 * dy[1, b, j] + 8.0 * dy[1, d, j] - dy[1, e, j])
+    uxy = cx * _d1(dy[0, a, j], dy[0, b, j], dy[0, d, j], dy[0, e, j])
+    vxy = cx * _d1(dy[1, a, j], dy[1, b, j], dy[1, d, j], dy[1, e, j])
     uxx = cxx * s2u + csx * s1u
     vxx = cxx * s2v + csx * s1v
     Txx = cxx * s2T + csx * s1T
