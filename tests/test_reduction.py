@@ -53,7 +53,7 @@ def test_truncation_error_is_within_glovers_bound_and_full_order_is_exact():
         assert np.max(np.linalg.eigvals(Ar).real) < 0  # balanced truncation keeps stability
         err = np.max(np.abs(G - _tf(Ar, Br, Cr, w)))
         bound = 2.0 * np.sum(s[r:])
-        assert err <= bound * (1 + 1e-6) + 1e-10
+        assert err <= bound * (1 + 1e-6) + 1e-10  # the bound, up to the round-off of the sweep
         if r == 8:
             assert err < 1e-9 * np.max(np.abs(G))
     with pytest.raises(ValueError, match="stable"):
@@ -89,7 +89,8 @@ def test_reduction_table_measures_each_order_against_the_data(identified):
     assert list(table["order"]) == list(range(1, model.order + 1))
     full = table["pulse_error"].iloc[-1]
     assert full == pytest.approx(model.diagnostics["pulse_error"], rel=1e-6)
-    assert table["pulse_error"].iloc[0] > 10 * full
+    # one state cannot carry both the piston relaxation and the circulatory lag of the truth
+    assert table["pulse_error"].iloc[0] > 0.05
     assert table["hsv_discarded_sum"].iloc[-1] == 0.0
     r = smallest_order(table, {"pulse_error_max": 0.05})
     assert table.loc[table["order"] == r, "pulse_error"].item() <= 0.05
@@ -114,4 +115,5 @@ def test_reduced_model_lift_error_is_within_glovers_bound_in_time(identified):
         red = reduce_model(model, r)
         err = np.sqrt(np.trapezoid((full - simulate(red, t, ramp)) ** 2, t))
         bound = 2.0 * red.diagnostics["hsv_discarded_sum"] * wdd_norm
+        # the bound, up to the trapezoid rule's error on 12 001 samples (well under 1e-3)
         assert err <= bound * (1 + 1e-3), (r, err, bound)

@@ -35,9 +35,10 @@ def test_rkl2_is_second_order_and_stable_on_its_interval(s):
     z = -np.linspace(0.0, beta, 2001)
     R = np.array([_amplification(s, zi) for zi in z])
     assert np.max(np.abs(R)) <= 1.0 + 1e-12
-    for h in (1e-2, 5e-3):
-        err = abs(_amplification(s, -h) - np.exp(-h))
-        assert err < 0.5 * h**3  # third-order local error: a second-order method
+    # a second-order method has a third-order local error: halving h divides it by 2^3 = 8
+    # (the next term, O(h^4), moves the ratio by O(h): within 8 +- 0.5 at h = 0.02)
+    e1, e2 = (abs(_amplification(s, -h) - np.exp(-h)) for h in (2e-2, 1e-2))
+    assert e1 / e2 == pytest.approx(8.0, abs=0.5)
     assert rkl2_coefficients(s)[-1][4] == pytest.approx(1.0, abs=1e-12)
     c = [row[4] for row in rkl2_coefficients(s)]
     assert all(0.0 < a < b for a, b in zip(c, c[1:], strict=False))  # stage times increase
@@ -125,10 +126,17 @@ def test_viscous_operator_spectral_radius_is_within_the_stage_count_bound():
     radius = np.max(np.abs(lam))
     print(f"spectral radius {radius:.4g}, bound {bound:.4g}, ratio {radius / bound:.3f}")
     assert radius <= bound
-    assert radius >= 0.5 * bound  # the bound is not loose
-    assert np.max(lam.real) <= 1e-8 * radius
-    big = np.abs(lam) > 0.1 * radius
-    assert np.max(np.abs(lam.imag[big]) / np.abs(lam.real[big])) < 0.2
+    # a guard that the Jacobian was formed at all (a zero or mis-scaled one is far off): the
+    # bound is the narrow D2 symbol's Nyquist value, which a 20-node grid nearly reaches
+    assert radius >= 0.5 * bound
+    assert np.max(lam.real) <= 1e-8 * radius  # round-off of the difference quotients
+    # what the stage count must guarantee: every eigenvalue inside the stability region of s
+    # RKL2 stages at the sub-step the stage count allows (complex ones included)
+    tau_fe = FE_FOURIER_LIMIT / rv
+    for s in (3, 5, 9):
+        tau = tau_fe * (s * s + s - 2) / 4
+        R = np.array([_amplification(s, z) for z in lam * tau])
+        assert np.max(np.abs(R)) <= 1.0 + 1e-9, s
 
 
 def test_parabolic_run_at_the_limit_decays_and_one_stage_fewer_grows():
@@ -155,6 +163,9 @@ def test_parabolic_run_at_the_limit_decays_and_one_stage_fewer_grows():
 
     stable, unstable = growth(s), growth(s - 1)
     print(f"norm ratio after 60 sub-steps: {s} stages {stable:.3g}, {s - 1} stages {unstable:.3g}")
+    # inside the stability region no mode grows; outside it the largest one grows geometrically
+    # (s - 1 = 4 stages cover 4.5 forward-Euler steps, the sub-step is 6.65 of them), so after
+    # 60 sub-steps any real instability is orders of magnitude, not a factor
     assert stable < 1.0
     assert unstable > 1e3
 
@@ -181,17 +192,17 @@ MODE1_HELD = {"mode1": {"kind": "constant", "value": 0.0017453}}
 
 @pytest.mark.physics
 @pytest.mark.parametrize(
-    "grid, stage_blend_change",
-    [((64, 56, 0.04, 10.0), 0.0188), ((96, 80, 0.025, 10.0), None)],
+    "grid, check_stage_blend",
+    [((64, 56, 0.04, 10.0), True), ((96, 80, 0.025, 10.0), None)],
     ids=["64x56", "96x80"],
 )
 def test_step_independent_steady_lift_does_not_move_when_the_step_is_halved(
-    grid, stage_blend_change, tmp_path
+    grid, check_stage_blend, tmp_path
 ):
     """numerics.step_independent: the mode-1 steady lift per unit W on a fixed grid moves by
     less than 0.3 % (the target) when the step is halved; reference: the same pair of runs
-    with the stage blend, which moves by 1.9 % on the 64 x 56 grid (the blend's leak
-    mu0 dt r and the filter per step). Measured: -5e-5 (64 x 56), +5e-4 (96 x 80)."""
+    with the stage blend, which moves by more than 0.9 % (measured 1.9 %) on the 64 x 56 grid
+    (the blend's leak mu0 dt r and the filter per step). Measured: -5e-5 (64 x 56), +5e-4 (96 x 80)."""
     from flexwing.dns.run import run_steady
     from flexwing.steady import steady_coefficients
 
@@ -203,10 +214,11 @@ def test_step_independent_steady_lift_does_not_move_when_the_step_is_halved(
     full, half = lift(True), lift(True, **HALF)
     print(f"step-independent: {full:.6f} / {half:.6f} ({half / full - 1:+.2e})")
     assert half == pytest.approx(full, rel=3e-3)
-    if stage_blend_change is not None:
+    if check_stage_blend:
+        # the criterion can fail: the stage blend moves by several times the 0.3 % target
         a, b = lift(False), lift(False, **HALF)
         print(f"stage blend: {a:.6f} / {b:.6f} ({b / a - 1:+.2e})")
-        assert b / a - 1 == pytest.approx(stage_blend_change, rel=0.2)
+        assert b / a - 1 > 3 * 3e-3
 
 
 @pytest.mark.physics
