@@ -202,7 +202,8 @@ def test_step_independent_steady_lift_does_not_move_when_the_step_is_halved(
     """numerics.step_independent: the mode-1 steady lift per unit W on a fixed grid moves by
     less than 0.3 % (the target) when the step is halved; reference: the same pair of runs
     with the stage blend, which moves by more than 0.9 % (measured 1.9 %) on the 64 x 56 grid
-    (the blend's leak mu0 dt r and the filter per step). Measured: -5e-5 (64 x 56), +5e-4 (96 x 80)."""
+    (the blend's leak mu0 dt r and the filter per step). Measured: -5e-5 (64 x 56), +5e-4
+    (96 x 80)."""
     from flexwing.dns.run import run_steady
     from flexwing.steady import steady_coefficients
 
