@@ -51,10 +51,11 @@ def test_default_config_is_the_laptop_campaign(default):
 def test_every_shipped_config_and_study_validates_and_builds_valid_cases():
     """config.yaml, the paper overlay and every study of config/studies build valid DNS cases;
     the user's config/ holds only what a user edits."""
-    assert sorted(p.name for p in (ROOT / "config").glob("*.yaml")) == ["config.yaml", "paper.yaml"]
+    shipped = ["config.yaml", "converged.yaml", "paper.yaml"]
+    assert sorted(p.name for p in (ROOT / "config").glob("*.yaml")) == shipped
     studies = sorted(p.stem for p in STUDIES.glob("*.yaml"))
     assert {"default", "fine", "thickness", "consistent", "lean_t2", "lean_t09"} <= set(studies)
-    for extra in ([], ["config/paper.yaml"]):
+    for extra in ([], ["config/paper.yaml"], ["config/converged.yaml"]):
         config = load(*extra)
         assert sorted(config["studies"]) == studies
         all_cases = cases.all_cases(config, grid_convergence=True)
@@ -98,6 +99,21 @@ def test_paper_config_reproduces_the_paper(default):
     assert man == {"kind": "linear_ramp", "w_max": 0.0017453, "a": 1000.0, "t1": 0.01, "t2": 0.011}
     assert case["flow"]["mach"] == 0.2 and case["flow"]["reynolds"] == 100.0
     assert case["body"]["thickness"] == 0.009
+
+
+def test_converged_profile_runs_the_lean_s2_grid_with_rkl2_and_the_step_independent_blend():
+    """config/converged.yaml is the campaign on the 0.9 % lean family's s2 grid (one definition
+    of that grid: the study's), RKL2 and the step-independent blend in every DNS case, and at
+    least two sine frequencies per mode (issue 20, section 4)."""
+    conv = load("config/converged.yaml")
+    s2 = conv["studies"]["lean_t09"]["grids"]["l090_s2"]
+    for job, case in cases.all_cases(conv).items():
+        grid = {k: v for k, v in case["grid"].items() if k != "extent"}
+        assert grid == s2, job
+        assert case["body"]["thickness"] == 0.009, job
+        assert case["time"]["viscous"] == "rkl2", job
+        assert case["numerics"]["step_independent"] is True, job
+    assert len(conv["sine"]["omega"]) >= 2 and conv["modes"] == [1, 2, 3]
 
 
 def test_sweep_fans_out(default):

@@ -1,0 +1,14 @@
+# The converged campaign (issue 20): modes 1-3 at M = 0.2 on a grid that resolves the 0.9 %
+# plate. Overlays config/config.yaml:
+#   snakemake --cores 2 --configfile config/converged.yaml
+# Grid: the lean family's s2 (config/studies/lean_t09.yaml): 207 x 166, dx_min 0.00207, a node
+# on each edge and the surfaces 2 cells from the centre line. Its steady lift is within 1 % of
+# the converged values for modes 1 and 2 and 4 % for mode 3 (docs/validation.md).
+# Time stepping: RKL2 super-time-stepping of the viscous terms (the explicit viscous limit is
+# about a fifth of the acoustic one here) and the step-independent blend (docs/dns.md).
+grid: {extent: 30.0, nx: 207, ny: 166, dx_min: 0.0020713292, align_edges: true}
+solver: {viscous: rkl2, step_independent: true}
+baseflow: {local_time_step: true, residual_tol: 3.0e-6}
+# two validation frequencies per mode (the default campaign's 0.5-4 band, ends and middle)
+sine: {omega: [1.0, 4.0]}
+resources: {dns_threads: 1, baseflow_threads: 2}
