@@ -85,6 +85,23 @@ def test_base_flow_mismatch_is_refused(base, tmp_path):
         run_forced(case, tmp_path / "x.nc", base)
 
 
+def test_a_base_flow_marched_with_local_steps_starts_the_forced_run(tmp_path):
+    """A base flow converged with baseflow.local_time_step (config/converged.yaml) starts the
+    forced runs of the same flow, grid, body and numerics, whose own cases carry no march;
+    one of another flow is still refused."""
+    local = {**TINY, "baseflow": {**TINY["baseflow"], "local_time_step": True}}
+    path = tmp_path / "baseflow_lts.nc"
+    run_baseflow(local, path)
+    forced = {**TINY, "time": {"t_end": 0.1, "dt_output": 0.01}}
+    run_forced(forced, tmp_path / "run.nc", path)
+    with xr.open_dataset(tmp_path / "run.nc") as ds:
+        assert np.all(np.isfinite(ds.cl.values))
+    other = validate_case(forced)
+    other["flow"]["mach"] = 0.3
+    with pytest.raises(CaseError, match="another flow"):
+        run_forced(other, tmp_path / "x.nc", path)
+
+
 def test_nan_is_reported_with_location():
     s = build_solver(validate_case(TINY))
     s.q[0, 20, 17] = np.nan

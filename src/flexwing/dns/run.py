@@ -362,8 +362,11 @@ def run_forced(case: dict, out, baseflow, *, log=None, checkpoint_path=None):
     ckpt = _checkpoint_path(out, checkpoint_path)
     solver = build_solver(case, with_inputs=True)
     q_base, battrs = read_baseflow(baseflow, solver.gas)
+    # a base flow marched with global or with local steps (baseflow.local_time_step): the same
+    # steady state to the residual tolerance, so either one starts the forced run
     key = _baseflow_key(case)
-    if battrs.get("baseflow_key") != key:
+    local = _baseflow_key({**case, "baseflow": {**case["baseflow"], "local_time_step": True}})
+    if battrs.get("baseflow_key") not in (key, local):
         raise CaseError(
             f"base flow {baseflow} was computed for another flow/grid/body/numerics "
             f"(key {battrs.get('baseflow_key')} != {key}); recompute it for this case"
