@@ -68,12 +68,14 @@ def job_counts(config):
     n_in = len(input_labels(config))
     n_w = len(config["sine"]["omega"])
     n_man = len(maneuver_names(config))
+    multi = config["sine"]["excitation"] == "multisine"
     return {
         "baseflow": n_mach,
         "pulse": n_in * n_mach,
         "identify": n_in * n_mach,
         "rom": n_mach,
-        "sine": n_in * n_mach * n_w,
+        "sine": 0 if multi else n_in * n_mach * n_w,
+        "multisine": n_in * n_mach if multi else 0,
         "bode": n_in * n_mach,
         "maneuver": n_man * n_mach,
         "maneuver_compare": n_man * n_mach,

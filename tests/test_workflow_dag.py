@@ -63,6 +63,20 @@ def test_command_line_override():
     check(counts, {"baseflow": 2, "pulse": 6, "rom": 2})
 
 
+def test_multisine_excitation_plans_one_validation_run_per_input_and_the_check_both():
+    """sine.excitation multisine: one multisine DNS per input feeds each Bode check instead of
+    one run per frequency; `multisine_check` plans both kinds for the comparison table."""
+    over = "sine={excitation: multisine}"
+    counts = job_counts("--config", over)
+    check(counts, expected({"sine": {"excitation": "multisine"}}))
+    check(counts, {"multisine": 3, "sine": 0, "bode": 3, "campaign_cost": 1})
+    counts = job_counts("multisine_check")
+    check(counts, {"multisine": 3, "sine": 12, "multisine_check": 1, "bode": 0})
+    proc = dry_run("--config", "sine={excitation: multisine, omega: [1.0, 1.4142]}")
+    text = proc.stdout + proc.stderr
+    assert proc.returncode != 0 and "sine.omega" in text and "not integer multiples" in text
+
+
 def test_control_target_reduces_every_mode_model():
     counts = job_counts("control")
     check(counts, {"model_reduction": 3, "control": 1, "identify": 3, "bode": 3})

@@ -12,9 +12,11 @@ from types import SimpleNamespace
 import numpy as np
 import pandas as pd
 import pytest
+import xarray as xr
 import yaml
 from conftest import RAMP
-from test_validation import fixture_model, fixture_run
+from test_multisine import multisine_spec
+from test_validation import fixture_model, fixture_run, sine_spec
 
 from flexwing import rom
 
@@ -162,3 +164,42 @@ def test_thickness_trend_script_fits_the_studies_tables(tmp_path):
     linear = table[table["law"] == "t"].iloc[0]
     assert linear["prediction"] == pytest.approx(2.2 - 0.054, rel=1e-10)
     assert (tmp_path / "t.png").stat().st_size > 0 and (tmp_path / "t.pdf").stat().st_size > 0
+
+
+def test_multisine_check_and_bode_scripts_read_a_multisine_run(tmp_path):
+    """multisine_check.py tabulates single-sine against multisine Bode points per input (here
+    of the one-state fixture model, so they agree to the fit's 1e-4); bode.py accepts the one
+    multisine run in place of the single sines (sine.excitation multisine)."""
+    omegas = [1.0, 2.0]
+    model = fixture_model("mode1")
+    rom.save_model(model, tmp_path / "model.nc")
+    single = []
+    for w in omegas:
+        t = np.arange(0.0, 30.0 + 4 * np.pi / w + 1e-9, 0.005)
+        path = tmp_path / f"sine_{w:g}.nc"
+        fixture_run(model, {"mode1": sine_spec(w)}, t).to_netcdf(path)
+        single.append(str(path))
+    t = np.arange(0.0, 30.0 + 4 * np.pi + 1e-9, 0.005)
+    fixture_run(model, {"mode1": multisine_spec(omegas)}, t).to_netcdf(tmp_path / "multi.nc")
+    params = {"inputs": ["mode1"], "omegas": omegas, "fit_periods": 2}
+    out = Files(table=str(tmp_path / "check.csv"))
+    script("multisine_check").main(
+        mock(tmp_path, output=out, params=params, single=single, multi=[str(tmp_path / "multi.nc")])
+    )
+    table = pd.read_csv(tmp_path / "check.csv")
+    assert list(table["omega"]) == omegas
+    assert np.all(np.abs(table["magnitude_rel_diff"]) < 1e-4)
+    assert np.all(np.abs(table["phase_diff_deg"]) < 0.01)
+    out = Files(str(tmp_path / "bode.nc"))
+    script("bode").main(
+        mock(
+            tmp_path,
+            output=out,
+            params={"omegas": omegas, "fit_periods": 2},
+            sine=[str(tmp_path / "multi.nc")],
+            model=str(tmp_path / "model.nc"),
+        )
+    )
+    with xr.open_dataset(tmp_path / "bode.nc") as b:
+        assert b.attrs["excitation"] == "multisine"
+        assert np.all(np.abs(b["magnitude_rel_error"].values) < 1e-4)

@@ -24,6 +24,7 @@ from .config import (
     omega_value,
 )
 from .dns.case import CaseError, validate_case
+from .maneuvers import base_frequency, low_peak_phases
 
 __all__ = [
     "pulse_maneuver",
@@ -35,6 +36,9 @@ __all__ = [
     "baseflow_case",
     "pulse_case",
     "sine_case",
+    "multisine_maneuver",
+    "multisine_t_end",
+    "multisine_case",
     "maneuver_case",
     "grid_names",
     "grid_baseflow_case",
@@ -81,6 +85,25 @@ def sine_t_end(config: Mapping, omega: str | float) -> float:
     n_settle = math.ceil(max(s["settle_time"], s["ramp_periods"] * period) / period)
     t = (n_settle + s["fit_periods"]) * period
     return math.ceil(t / s["dt_output"] - 1e-9) * s["dt_output"]
+
+
+def multisine_maneuver(config: Mapping) -> dict:
+    """Every validation frequency at once: components of amplitude / sqrt(n) (the rms of one
+    sine), low-peak phases, the smooth start over ``ramp_periods`` base periods."""
+    s = config["sine"]
+    omegas = [float(w) for w in s["omega"]]
+    return {
+        "kind": "multisine",
+        "amplitude": float(s["amplitude"]) / math.sqrt(len(omegas)),
+        "omegas": omegas,
+        "phases": list(low_peak_phases(omegas)),
+        "ramp_periods": s["ramp_periods"],
+    }
+
+
+def multisine_t_end(config: Mapping) -> float:
+    """:func:`sine_t_end` with the base period 2 pi / omega0 of the frequencies."""
+    return sine_t_end(config, base_frequency(config["sine"]["omega"]))
 
 
 def _ramp_hold(man: Mapping, spec: Mapping) -> dict:
@@ -201,6 +224,17 @@ def sine_case(config: Mapping, mach: str | float, label: str, omega: str | float
         mach_value(config, mach),
         {label: sine_maneuver(config, omega)},
         sine_t_end(config, omega),
+        config["sine"]["dt_output"],
+    )
+
+
+def multisine_case(config: Mapping, mach: str | float, label: str) -> dict:
+    """Multisine DNS of one input (every validation frequency at once) at one Mach number."""
+    return _forced(
+        config,
+        mach_value(config, mach),
+        {label: multisine_maneuver(config)},
+        multisine_t_end(config),
         config["sine"]["dt_output"],
     )
 
@@ -328,6 +362,9 @@ def all_cases(config: Mapping, grid_convergence: bool = False) -> dict[str, dict
         cases[f"baseflow M{m}"] = baseflow_case(config, m)
         for label in input_labels(config):
             cases[f"pulse M{m} {label}"] = pulse_case(config, m, label)
+            if config["sine"]["excitation"] == "multisine":
+                cases[f"multisine M{m} {label}"] = multisine_case(config, m, label)
+                continue
             for w in omega_tags(config):
                 cases[f"sine M{m} {label} w{w}"] = sine_case(config, m, label, w)
         for name in maneuver_names(config):

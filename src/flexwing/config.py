@@ -24,6 +24,7 @@ import yaml
 from . import schema as _schema
 from .dns import case as _case  # noqa: F401 - registers the case schema the config refers to
 from .labels import mode_label, tag
+from .maneuvers import base_frequency
 
 __all__ = [
     "ConfigError",
@@ -243,6 +244,11 @@ def check_config(config: Mapping) -> list[str]:
     s = config["sine"]
     if s["amplitude"] == 0:
         raise ConfigError("sine.amplitude", "must be non-zero")
+    if s["excitation"] == "multisine":
+        try:
+            base_frequency(s["omega"])
+        except ValueError as err:
+            raise ConfigError("sine.omega", f"sine.excitation multisine: {err}") from None
 
     for name, man in config["maneuvers"].items():
         key = f"maneuvers.{name}"

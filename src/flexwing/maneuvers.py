@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import abc
 import dataclasses
+import functools
 import math
 from dataclasses import dataclass, field
 from typing import Any, ClassVar
@@ -25,6 +26,9 @@ __all__ = [
     "LinearRamp",
     "RampHold",
     "Sinusoid",
+    "Multisine",
+    "low_peak_phases",
+    "base_frequency",
     "Tabulated",
     "Still",
     "Constant",
@@ -345,6 +349,165 @@ class Sinusoid(Maneuver):
         return (self.t_start, np.inf)
 
 
+def low_peak_phases(omegas, candidates: int = 4096) -> tuple[float, ...]:
+    """Phases that keep the peak of sum_j sin(omega_j t + phase_j) low (equal amplitudes).
+
+    Schroeder's closed form (IEEE Trans. Inf. Theory 16, 1970) is for a comb of consecutive
+    harmonics; the validation frequencies are sparse (octaves), so the phases are the best of
+    ``candidates`` deterministic Kronecker-sequence points (the first phase 0, the others
+    2 pi frac(i sqrt(p_j)) for primes p_j), the peak taken over one base period at 64 samples
+    per shortest period. Deterministic: the same frequencies give the same phases.
+    """
+    return _low_peak_phases(tuple(float(w) for w in omegas), int(candidates))
+
+
+@functools.lru_cache(maxsize=64)
+def _low_peak_phases(omegas: tuple[float, ...], candidates: int) -> tuple[float, ...]:
+    om = np.asarray([float(w) for w in omegas])
+    n = om.size
+    if n == 1:
+        return (0.0,)
+    w0 = base_frequency(om)
+    samples = int(64 * om.max() / w0)
+    t = np.arange(samples) * (2.0 * np.pi / w0) / samples
+    primes = [2, 3, 5, 7, 11, 13, 17, 19, 23, 29, 31, 37, 41, 43, 47, 53][: n - 1]
+    if len(primes) < n - 1:
+        raise ValueError(f"low_peak_phases handles at most 17 frequencies, got {n}")
+    i = np.arange(candidates)[:, None]
+    ph = np.zeros((candidates, n))
+    ph[:, 1:] = 2.0 * np.pi * np.mod(i * np.sqrt(primes), 1.0)
+    best, peak = None, np.inf
+    for chunk in range(0, candidates, 256):
+        p = ph[chunk : chunk + 256]
+        y = np.sin(om[None, :, None] * t[None, None, :] + p[:, :, None]).sum(axis=1)
+        peaks = np.max(np.abs(y), axis=1)
+        k = int(np.argmin(peaks))
+        if peaks[k] < peak:
+            peak, best = float(peaks[k]), p[k]
+    return tuple(float(x) for x in best)
+
+
+def base_frequency(omegas, max_ratio: int = 64) -> float:
+    """The largest omega0 of which every frequency is an integer multiple (to 1e-9 relative).
+
+    Raises ValueError if the frequencies are not commensurate with a base at most
+    ``max_ratio`` times below the lowest one (the fit window would be impractically long).
+    """
+    om = sorted(float(w) for w in omegas)
+    if not om or om[0] <= 0 or not all(math.isfinite(w) for w in om):
+        raise ValueError(f"multisine frequencies must be finite and > 0, got {om}")
+    for d in range(1, max_ratio + 1):
+        w0 = om[0] / d
+        m = [w / w0 for w in om]
+        if all(abs(x - round(x)) <= 1e-9 * x for x in m):
+            return w0
+    raise ValueError(
+        f"multisine frequencies {om} are not integer multiples of a common base frequency "
+        f"within 1/{max_ratio} of the lowest one"
+    )
+
+
+@dataclass(frozen=True)
+class Multisine(Maneuver):
+    """W = env(t) sum_j amplitude_j sin(omega_j (t - t_start) + phase_j), 0 before t_start.
+
+    The frequencies are integer multiples of a base omega0 (:func:`base_frequency`), so every
+    component completes whole periods over each base period 2 pi / omega0 and a least-squares
+    fit over whole base periods separates them exactly. ``amplitude`` is each component's
+    (a number for all, or one per frequency); ``phases`` default to :func:`low_peak_phases`.
+    The envelope is the quintic smoothstep of :class:`Sinusoid` over ``ramp_periods`` base
+    periods.
+    """
+
+    kind: ClassVar[str] = "multisine"
+    amplitude: Any
+    omegas: tuple[float, ...]
+    phases: tuple[float, ...] | None = None
+    t_start: float = 0.0
+    ramp_periods: float = 1.0
+
+    def __post_init__(self):
+        try:
+            om = tuple(float(w) for w in self.omegas)
+        except (TypeError, ValueError):
+            raise ValueError("maneuver parameter 'omegas' must be a list of numbers") from None
+        if len(om) < 1 or len(set(om)) != len(om):
+            raise ValueError(f"maneuver parameter 'omegas' must hold distinct values, got {om}")
+        base_frequency(om)  # raises if not commensurate
+        n = len(om)
+        amp = self.amplitude
+        amps = (amp,) * n if np.isscalar(amp) else tuple(amp)
+        if len(amps) != n:
+            raise ValueError(f"maneuver parameter 'amplitude' must hold {n} values like 'omegas'")
+        amps = tuple(_check_finite("amplitude", a) for a in amps)
+        ph = low_peak_phases(om) if self.phases is None else tuple(self.phases)
+        if len(ph) != n:
+            raise ValueError(f"maneuver parameter 'phases' must hold {n} values like 'omegas'")
+        ph = tuple(_check_finite("phases", p) for p in ph)
+        for k in ("t_start", "ramp_periods"):
+            object.__setattr__(self, k, _check_finite(k, getattr(self, k)))
+        if self.ramp_periods < 0:
+            raise ValueError(
+                f"maneuver parameter 'ramp_periods' must be >= 0, got {self.ramp_periods}"
+            )
+        object.__setattr__(self, "omegas", om)
+        object.__setattr__(self, "amplitude", amps)
+        object.__setattr__(self, "phases", ph)
+
+    @property
+    def base_omega(self) -> float:
+        return base_frequency(self.omegas)
+
+    @property
+    def period(self) -> float:
+        """The base period 2 pi / omega0, over which every component repeats."""
+        return 2.0 * np.pi / self.base_omega
+
+    def __call__(self, t):
+        tt = np.asarray(t, dtype=float)
+        tau = tt - self.t_start
+        on = tau >= 0.0
+        s0 = np.zeros_like(tau)
+        s1 = np.zeros_like(tau)
+        s2 = np.zeros_like(tau)
+        for a, w, p in zip(self.amplitude, self.omegas, self.phases, strict=True):
+            sn, cs = np.sin(w * tau + p), np.cos(w * tau + p)
+            s0 += a * sn
+            s1 += a * w * cs
+            s2 -= a * w * w * sn
+        tr = self.ramp_periods * self.period
+        if tr > 0:
+            e, e1, e2 = _smoothstep(tau / tr)
+            e1, e2 = e1 / tr, e2 / tr**2
+        else:
+            e, e1, e2 = np.ones_like(tau), np.zeros_like(tau), np.zeros_like(tau)
+        W = e * s0
+        Wd = e1 * s0 + e * s1
+        Wdd = e2 * s0 + 2.0 * e1 * s1 + e * s2
+        z = np.zeros_like(tau)
+        return _out(t, np.where(on, W, z), np.where(on, Wd, z), np.where(on, Wdd, z))
+
+    def dt_limit(self, t):
+        shortest = 2.0 * np.pi / max(self.omegas)
+        if float(t) < self.t_start - shortest:
+            return max(shortest / STEPS_PER_PERIOD, self.t_start - shortest - float(t))
+        return shortest / STEPS_PER_PERIOD
+
+    @property
+    def t_active(self):
+        return (self.t_start, np.inf)
+
+    def to_dict(self):
+        return {
+            "kind": self.kind,
+            "amplitude": [float(a) for a in self.amplitude],
+            "omegas": [float(w) for w in self.omegas],
+            "phases": [float(p) for p in self.phases],
+            "t_start": float(self.t_start),
+            "ramp_periods": float(self.ramp_periods),
+        }
+
+
 @dataclass(frozen=True)
 class Tabulated(Maneuver):
     """W(t) from a table through a cubic spline (scipy CubicSpline) and its analytic derivatives.
@@ -453,7 +616,7 @@ class Constant(Maneuver):
 
 
 _KINDS: dict[str, type[Maneuver]] = {
-    c.kind: c for c in (LinearRamp, RampHold, Sinusoid, Tabulated, Still, Constant)
+    c.kind: c for c in (LinearRamp, RampHold, Sinusoid, Multisine, Tabulated, Still, Constant)
 }
 
 

@@ -96,7 +96,8 @@ def cost_table(runs, benchmarks):
     for run, bench in zip(runs, benchmarks, strict=True):
         rec = {"run": str(run)}
         parts = Path(run).parts
-        rec["kind"] = parts[-2] if parts[-2] in ("pulse", "sine", "maneuver") else "baseflow"
+        kinds = ("pulse", "sine", "multisine", "maneuver")
+        rec["kind"] = parts[-2] if parts[-2] in kinds else "baseflow"
         if Path(bench).exists():
             b = pd.read_csv(bench, sep="\t")
             rec["wall_s"] = float(b["s"].iloc[-1])

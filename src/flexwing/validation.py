@@ -29,7 +29,7 @@ from scipy.optimize import brentq
 from . import rom
 from .labels import mode_number
 from .lti import wrap_degrees
-from .maneuvers import maneuver_from_dict
+from .maneuvers import base_frequency, maneuver_from_dict
 from .provenance import provenance_attrs
 
 __all__ = [
@@ -63,34 +63,51 @@ def harmonic_fit(t, y, omega: float, window: tuple[float, float] | None = None, 
     relative rms residual and the number of samples used. The drift term absorbs a slowly
     decaying transient over the window.
     """
+    Y, info = multi_harmonic_fit(t, y, [omega], window, drift)
+    return complex(Y[0]), info
+
+
+def multi_harmonic_fit(
+    t, y, omegas, window: tuple[float, float] | None = None, drift=True
+) -> tuple[np.ndarray, dict]:
+    """:func:`harmonic_fit` with several frequencies at once: y ~ c0 [+ c1 (t - t_mid)]
+    + sum_j Re(Y_j exp(i omega_j t)). Over whole periods of a common base frequency the
+    components are orthogonal, so each Y_j is the single-frequency fit's. The window must span
+    at least one period of the lowest frequency; the residual is relative to the largest |Y_j|.
+    """
     t = np.asarray(t, dtype=float)
     y = np.asarray(y, dtype=float)
+    omegas = [float(w) for w in omegas]
     lo, hi = (t[0], t[-1]) if window is None else window
     sel = (t >= lo - 1e-9) & (t <= hi + 1e-9)
     ts, ys = t[sel], y[sel]
-    if ts.size < 8:
+    label = ", ".join(f"{w:g}" for w in omegas)
+    if ts.size < 8 * len(omegas):
         raise ValueError(
-            f"harmonic fit at omega = {omega:g} needs at least 8 samples in [{lo:g}, {hi:g}], "
-            f"got {ts.size}"
+            f"harmonic fit at omega = {label} needs at least {8 * len(omegas)} samples in "
+            f"[{lo:g}, {hi:g}], got {ts.size}"
         )
-    period = 2 * math.pi / omega
+    period = 2 * math.pi / min(omegas)
     if ts[-1] - ts[0] < 0.99 * period:
         raise ValueError(
-            f"harmonic fit at omega = {omega:g}: window [{ts[0]:g}, {ts[-1]:g}] is shorter "
+            f"harmonic fit at omega = {label}: window [{ts[0]:g}, {ts[-1]:g}] is shorter "
             f"than one period ({period:g})"
         )
     tm = 0.5 * (ts[0] + ts[-1])
-    cols = [np.ones_like(ts), np.cos(omega * ts), np.sin(omega * ts)]
+    cols = [np.ones_like(ts)]
+    for w in omegas:
+        cols += [np.cos(w * ts), np.sin(w * ts)]
     if drift:
         cols.append(ts - tm)
     A = np.stack(cols, axis=1)
     coef, *_ = np.linalg.lstsq(A, ys, rcond=None)
     resid = ys - A @ coef
-    Y = complex(coef[1], -coef[2])
-    amp = abs(Y)
+    n = len(omegas)
+    Y = coef[1 : 1 + 2 * n : 2] - 1j * coef[2 : 2 + 2 * n : 2]
+    amp = float(np.max(np.abs(Y)))
     info = {
         "offset": float(coef[0]),
-        "drift": float(coef[3]) if drift else 0.0,
+        "drift": float(coef[-1]) if drift else 0.0,
         "residual": float(np.sqrt(np.mean(resid**2)) / amp) if amp > 0 else math.inf,
         "samples": int(ts.size),
         "t_start": float(ts[0]),
@@ -104,6 +121,21 @@ def _single_input(ds: xr.Dataset) -> str:
     if len(labels) != 1:
         raise ValueError(f"expected a single-input run, got inputs {labels}")
     return labels[0]
+
+
+def _response_point(label, omega, cl_hat, acc_hat, w_hat, info) -> dict:
+    h = cl_hat / acc_hat
+    return {
+        "input": label,
+        "omega": float(omega),
+        "H_Wddot": h,
+        "H_W": cl_hat / w_hat,
+        "magnitude": abs(h),
+        "phase_deg": float(np.degrees(np.angle(h))),
+        "fit_residual": info["residual"],
+        "t_start": info["t_start"],
+        "t_stop": info["t_stop"],
+    }
 
 
 def sine_response(ds: xr.Dataset, omega: float, fit_periods: int) -> dict:
@@ -120,18 +152,33 @@ def sine_response(ds: xr.Dataset, omega: float, fit_periods: int) -> dict:
     acc = ds["W_ddot"].sel(input=label).values
     acc_hat, _ = harmonic_fit(t, acc, omega, window, drift=False)
     w_hat, _ = harmonic_fit(t, ds["W"].sel(input=label).values, omega, window, drift=False)
-    h = cl_hat / acc_hat
-    return {
-        "input": label,
-        "omega": float(omega),
-        "H_Wddot": h,
-        "H_W": cl_hat / w_hat,
-        "magnitude": abs(h),
-        "phase_deg": float(np.degrees(np.angle(h))),
-        "fit_residual": info["residual"],
-        "t_start": info["t_start"],
-        "t_stop": info["t_stop"],
-    }
+    return _response_point(label, omega, cl_hat, acc_hat, w_hat, info)
+
+
+def multisine_response(ds: xr.Dataset, omegas: Sequence[float], fit_periods: int) -> list[dict]:
+    """:func:`sine_response` at every frequency of one multisine DNS (maneuver kind
+    ``multisine``), fitted together over the last ``fit_periods`` base periods. The fit residual
+    of every point is the joint fit's."""
+    label = _single_input(ds)
+    t = ds["time"].values
+    omega0 = base_frequency(omegas)
+    window = fit_window(float(t[-1]), omega0, fit_periods)
+    cl_hat, info = multi_harmonic_fit(t, ds["cl"].values, omegas, window)
+    acc = ds["W_ddot"].sel(input=label).values
+    acc_hat, _ = multi_harmonic_fit(t, acc, omegas, window, drift=False)
+    w_hat, w_info = multi_harmonic_fit(
+        t, ds["W"].sel(input=label).values, omegas, window, drift=False
+    )
+    if not w_info["residual"] < 1e-6 or np.min(np.abs(w_hat)) < 1e-6 * np.max(np.abs(w_hat)):
+        raise ValueError(
+            f"input {label}: W(t) over the fit window is not a multisine of omega = "
+            f"{list(omegas)} (fit residual {w_info['residual']:.1e}): the run was made with "
+            f"other inputs"
+        )
+    return [
+        _response_point(label, w, c, a, x, info)
+        for w, c, a, x in zip(omegas, cl_hat, acc_hat, w_hat, strict=True)
+    ]
 
 
 def bode_dataset(
@@ -144,16 +191,22 @@ def bode_dataset(
 ) -> xr.Dataset:
     """DNS magnitude and phase at each frequency against the model's frequency response.
 
-    ``runs`` are single-input sine DNS datasets, ``omegas`` their frequencies. With a model
+    ``runs`` are single-input sine DNS datasets, ``omegas`` their frequencies; or one multisine
+    DNS holding all ``omegas`` (``excitation`` attribute ``multisine``). With a model
     (anything :func:`flexwing.rom.frequency_response` accepts) the dataset also holds the model
     at the same frequencies, the errors, and a dense curve (dim ``omega_model``) for plots.
     Magnitudes are of C_L / W_ddot (``wrt="W_ddot"``, the paper's) or C_L / W.
     """
-    if len(runs) != len(omegas):
-        raise ValueError(f"{len(runs)} runs but {len(omegas)} frequencies")
     if wrt not in ("W", "W_ddot"):
         raise ValueError(f"wrt must be 'W' or 'W_ddot', got {wrt!r}")
-    points = [sine_response(ds, w, fit_periods) for ds, w in zip(runs, omegas, strict=True)]
+    if len(runs) == 1 and len(omegas) > 1:
+        points = multisine_response(runs[0], omegas, fit_periods)
+        excitation = "multisine"
+    elif len(runs) != len(omegas):
+        raise ValueError(f"{len(runs)} runs but {len(omegas)} frequencies")
+    else:
+        points = [sine_response(ds, w, fit_periods) for ds, w in zip(runs, omegas, strict=True)]
+        excitation = "single"
     labels = {p["input"] for p in points}
     if len(labels) != 1:
         raise ValueError(f"runs of different inputs: {sorted(labels)}")
@@ -183,7 +236,13 @@ def bode_dataset(
             ),
         },
         coords={"omega": ("omega", om, {"long_name": "reduced frequency omega c/U", "units": "1"})},
-        attrs={**provenance_attrs(), "input": label, "wrt": wrt, "fit_periods": int(fit_periods)},
+        attrs={
+            **provenance_attrs(),
+            "input": label,
+            "wrt": wrt,
+            "fit_periods": int(fit_periods),
+            "excitation": excitation,
+        },
     )
     out["dns_magnitude"].attrs["units"] = mag_units
     if model is not None:
@@ -211,6 +270,37 @@ def bode_dataset(
         out["rom_magnitude_curve"] = ("omega_model", np.asarray(dmag, float))
         out["rom_phase_curve"] = ("omega_model", np.asarray(dphase, float), {"units": "degree"})
     return out
+
+
+def multisine_comparison(
+    single: Sequence[xr.Dataset], multi: xr.Dataset, omegas: Sequence[float], fit_periods: int
+):
+    """One input's Bode points from single-sine runs (one per omega, in order) against those of
+    one multisine run: a table with a row per frequency (magnitude of C_L / W_ddot, phase, their
+    differences, both fits' residuals)."""
+    import pandas as pd
+
+    singles = [sine_response(ds, w, fit_periods) for ds, w in zip(single, omegas, strict=True)]
+    multis = multisine_response(multi, omegas, fit_periods)
+    rows = []
+    for a, b in zip(singles, multis, strict=True):
+        if a["input"] != b["input"]:
+            raise ValueError(f"runs of different inputs: {a['input']} and {b['input']}")
+        rows.append(
+            {
+                "input": a["input"],
+                "omega": a["omega"],
+                "magnitude_single": a["magnitude"],
+                "magnitude_multisine": b["magnitude"],
+                "magnitude_rel_diff": b["magnitude"] / a["magnitude"] - 1.0,
+                "phase_single_deg": a["phase_deg"],
+                "phase_multisine_deg": b["phase_deg"],
+                "phase_diff_deg": float(wrap_degrees(b["phase_deg"] - a["phase_deg"])),
+                "fit_residual_single": a["fit_residual"],
+                "fit_residual_multisine": b["fit_residual"],
+            }
+        )
+    return pd.DataFrame(rows)
 
 
 def check_inputs(ds: xr.Dataset, inputs: Mapping[str, object], rtol: float = 1e-6) -> None:

@@ -85,6 +85,8 @@ def dns_case(kind):
             return cases.sine_case(
                 config, wildcards.mach, wildcards.input, wildcards.omega
             )
+        if kind == "multisine":
+            return cases.multisine_case(config, wildcards.mach, wildcards.input)
         if kind == "maneuver":
             return cases.maneuver_case(config, wildcards.mach, wildcards.name)
         if kind == "grid_baseflow":
@@ -100,13 +102,24 @@ def dns_case(kind):
     return case
 
 
-def sine_runs(wildcards):
+MULTISINE = config["sine"]["excitation"] == "multisine"
+
+
+def single_sine_runs(wildcards):
     return expand(
         f"{DNS}/sine/{{input}}_w{{omega}}.nc",
         mach=wildcards.mach,
         input=wildcards.input,
         omega=OMEGAS,
     )
+
+
+def sine_runs(wildcards):
+    """The validation runs of one input: one multisine run or one run per frequency
+    (sine.excitation)."""
+    if MULTISINE:
+        return [f"{DNS}/multisine/{{input}}.nc".format(**wildcards)]
+    return single_sine_runs(wildcards)
 
 
 def input_models(wildcards):
@@ -170,9 +183,15 @@ def dns_runs():
     """Every DNS output of the default target (for the cost table)."""
     runs = expand(f"{DNS}/baseflow.nc", mach=MACHS)
     runs += expand(f"{DNS}/pulse/{{input}}.nc", mach=MACHS, input=INPUTS)
-    runs += expand(
-        f"{DNS}/sine/{{input}}_w{{omega}}.nc", mach=MACHS, input=INPUTS, omega=OMEGAS
-    )
+    if MULTISINE:
+        runs += expand(f"{DNS}/multisine/{{input}}.nc", mach=MACHS, input=INPUTS)
+    else:
+        runs += expand(
+            f"{DNS}/sine/{{input}}_w{{omega}}.nc",
+            mach=MACHS,
+            input=INPUTS,
+            omega=OMEGAS,
+        )
     runs += expand(f"{DNS}/maneuver/{{name}}.nc", mach=MACHS, name=MANEUVERS)
     return runs
 

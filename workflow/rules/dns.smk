@@ -58,6 +58,19 @@ use rule pulse as sine with:
         checkpoint=f"{CKPT}/M{{mach}}/sine/{{input}}_w{{omega}}.npz",
 
 
+use rule pulse as multisine with:
+    output:
+        f"{DNS}/multisine/{{input}}.nc",
+    log:
+        f"{LOGS}/dns/M{{mach}}/multisine/{{input}}.log",
+    benchmark:
+        f"{BENCH}/dns/M{{mach}}/multisine/{{input}}.tsv"
+    params:
+        runner="forced",
+        case=dns_case("multisine"),
+        checkpoint=f"{CKPT}/M{{mach}}/multisine/{{input}}.npz",
+
+
 use rule pulse as maneuver with:
     output:
         f"{DNS}/maneuver/{{name}}.nc",

@@ -34,6 +34,33 @@ rule bode:
         "../scripts/bode.py"
 
 
+# Target `multisine_check` (not in `all`): the Bode points of one multisine DNS per input against
+# those of the single-sine runs, on the same grid and frequencies.
+
+
+rule multisine_check:
+    input:
+        single=expand(
+            f"{DNS}/sine/{{input}}_w{{omega}}.nc",
+            mach=FIG_MACH,
+            input=INPUTS,
+            omega=OMEGAS,
+        ),
+        multi=expand(f"{DNS}/multisine/{{input}}.nc", mach=FIG_MACH, input=INPUTS),
+    output:
+        table=f"{TAB}/multisine_check.csv",
+    log:
+        f"{LOGS}/tables/multisine_check.log",
+    conda:
+        "../../envs/flexwing.yaml"
+    params:
+        inputs=INPUTS,
+        omegas=[omega_value(config, w) for w in OMEGAS],
+        fit_periods=config["sine"]["fit_periods"],
+    script:
+        "../scripts/multisine_check.py"
+
+
 rule maneuver_compare:
     input:
         dns=f"{DNS}/maneuver/{{name}}.nc",

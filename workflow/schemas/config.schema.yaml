@@ -229,6 +229,15 @@ properties:
         minimum: 0
         default: 1.0
       dt_output: {$ref: "#/$defs/positive", default: 0.005, description: "output spacing of the sine runs"}
+      excitation:
+        description: >
+          single: one DNS per input and frequency; multisine: one DNS per input holding every
+          frequency at once (integer multiples of a common base frequency, each component of
+          amplitude / sqrt(n) so that the rms equals one sine's, low-peak phases), fitted jointly
+          over the last fit_periods base periods; settle_time and ramp_periods count in base
+          periods too (flexwing.maneuvers.Multisine; target multisine_check compares the two)
+        enum: [single, multisine]
+        default: single
 
   maneuvers:
     description: >
