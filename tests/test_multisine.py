@@ -121,3 +121,39 @@ def test_a_single_sine_run_is_refused_as_a_multisine():
     ds = fixture_run(model, {"mode1": sine_spec(1.0)}, t)
     with pytest.raises(ValueError, match="not a multisine"):
         validation.bode_dataset([ds], [1.0, 2.0], 2, model)
+
+
+@pytest.mark.physics
+def test_multisine_dns_gives_the_single_sine_bode_points(tmp_path):
+    """DNS (96 x 80, dx_min 0.02, mode 1 at M = 0.2): one multisine run at omega = 1 and 2
+    against one single-sine run per frequency, magnitude of C_L / W_ddot within 1 % and phase
+    within 1 deg: a tenth of the Bode targets (10 %, 10 deg), so that the choice of excitation
+    cannot use more than a tenth of a Bode check's budget. The lift is linear at this amplitude
+    (the cubic part is 0.2 % of the pulse's peak, tests/test_dns_physics.py), so the two differ
+    only by what is left of the start-up transient in the fit window."""
+    from test_rkl import _plate_case
+
+    from flexwing.dns import run_baseflow, run_forced, validate_case
+
+    grid = (96, 80, 0.02, 6.0)
+    omegas, amp, fit_periods, settle = [1.0, 2.0], 0.0017453, 2, 6.0
+    out = {"dt_output": 0.01}
+    base = tmp_path / "base.nc"
+    run_baseflow(validate_case(_plate_case(*grid, {}, residual=1e-4, t_end=1.0, **out)), base)
+
+    def run(name, spec, t_end):
+        case = validate_case(_plate_case(*grid, {"mode1": spec}, t_end=t_end, **out))
+        return run_forced(case, tmp_path / f"{name}.nc", base)
+
+    single = []
+    for w in omegas:
+        period = 2 * math.pi / w
+        t_end = (math.ceil(settle / period) + fit_periods) * period
+        single.append(run(f"w{w:g}", sine_spec(w, amplitude=amp), round(t_end, 2)))
+    period0 = 2 * math.pi / base_frequency(omegas)
+    t_end = (math.ceil(settle / period0) + fit_periods) * period0
+    multi = run("multi", multisine_spec(omegas, amplitude=amp / math.sqrt(2)), round(t_end, 2))
+    table = validation.multisine_comparison(single, multi, omegas, fit_periods)
+    print(table.to_string())
+    assert np.all(np.abs(table["magnitude_rel_diff"]) < 0.01)
+    assert np.all(np.abs(table["phase_diff_deg"]) < 1.0)

@@ -1,0 +1,115 @@
+"""Projected wall time of the default campaign on another grid, from the measured cost of a step.
+
+For each grid given, the campaign's pulse case (config/config.yaml with the grid and solver
+options) is built, its stable step taken and a block of full steps timed on one thread (the
+campaign runs one-thread DNS jobs side by side). The projection is the campaign's simulated
+time (3 pulses to t_end, the sine runs or one multisine run per mode, the maneuver) times the
+steps per unit time times the seconds per step, over the cores given, plus the base flow and
+the fixed part of the campaign measured on the default grid (numba compilation, ERA, figures).
+
+Usage:
+  python benchmarks/grid_cost.py --grid 200,160,0.015 --grid 200,160,0.004,align \
+      [--rkl2] [--step-independent] [--cores 2] [--fixed-s 110] [--baseflow-s 47]
+Last line per grid: RESULT grid=... dt=... ms_per_step=... campaign_min_single=...
+campaign_min_multisine=...
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import time
+from pathlib import Path
+
+import numba
+import yaml
+
+from flexwing import cases
+from flexwing.config import merge, prepare
+from flexwing.dns.case import validate_case
+from flexwing.dns.setup import build_solver
+from flexwing.maneuvers import base_frequency
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def simulated_time(config) -> dict[str, float]:
+    """Simulated time (c/U) of the campaign's DNS runs, by kind."""
+    n_in = len(config["modes"]) + len(config["rigid"])
+    omegas = config["sine"]["omega"]
+    single = sum(cases.sine_t_end(config, w) for w in omegas)
+    multi = cases.sine_t_end(config, base_frequency(omegas))
+    man = sum(m["t_end"] for m in config["maneuvers"].values())
+    return {
+        "pulse": n_in * config["pulse"]["t_end"],
+        "single": n_in * single,
+        "multisine": n_in * multi,
+        "maneuver": man,
+    }
+
+
+def step_cost(config, steps: int) -> tuple[float, float]:
+    """(dt, seconds per step) of the campaign's mode-1 pulse case after its input has passed."""
+    case = validate_case(cases.pulse_case(config, config["mach"][0], "mode1"))
+    s = build_solver(case)
+    s.apply_body(s.q, 0.0)
+    s.t = 1.0  # past the pulse: the step is the grid's, not the input's
+    dt = s.stable_dt()
+    s.step(dt)
+    s.forces()  # compile / warm up
+    best = math.inf
+    for _ in range(3):
+        t0 = time.perf_counter()
+        for _ in range(steps):
+            dt = s.stable_dt()
+            s.step(dt)
+            s.forces()
+        best = min(best, (time.perf_counter() - t0) / steps)
+    return dt, best
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--grid", action="append", required=True, help="nx,ny,dx_min[,align]")
+    ap.add_argument("--rkl2", action="store_true")
+    ap.add_argument("--step-independent", action="store_true")
+    ap.add_argument("--cores", type=int, default=2)
+    ap.add_argument("--steps", type=int, default=40)
+    ap.add_argument("--fixed-s", type=float, default=110.0, help="compilation, ERA, figures")
+    ap.add_argument("--baseflow-s", type=float, default=47.0)
+    args = ap.parse_args(argv)
+    numba.set_num_threads(1)
+    with open(ROOT / "config" / "config.yaml") as fh:
+        base = yaml.safe_load(fh)
+    solver = {}
+    if args.rkl2:
+        solver["viscous"] = "rkl2"
+    if args.step_independent:
+        solver["step_independent"] = True
+    for spec in args.grid:
+        parts = spec.split(",")
+        grid = {"nx": int(parts[0]), "ny": int(parts[1]), "dx_min": float(parts[2])}
+        if len(parts) > 3 and parts[3] == "align":
+            grid["align_edges"] = True
+        config = merge(base, {"grid": grid, "solver": solver})
+        prepare(
+            config,
+            ROOT / "workflow" / "schemas" / "config.schema.yaml",
+            ROOT / "config" / "studies",
+        )
+        dt, sec = step_cost(config, args.steps)
+        t = simulated_time(config)
+        per_unit = sec / dt
+        common = (t["pulse"] + t["maneuver"]) * per_unit
+        single = (common + t["single"] * per_unit) / args.cores
+        multi = (common + t["multisine"] * per_unit) / args.cores
+        extra = args.fixed_s + args.baseflow_s
+        print(
+            f"RESULT grid={spec} dt={dt:.3e} ms_per_step={1e3 * sec:.2f} "
+            f"s_per_unit_time={per_unit:.2f} campaign_min_single={(single + extra) / 60:.1f} "
+            f"campaign_min_multisine={(multi + extra) / 60:.1f}"
+        )
+
+
+if __name__ == "__main__":
+    main()
