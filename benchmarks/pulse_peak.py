@@ -44,6 +44,8 @@ def main(argv=None):
     ap.add_argument("--align-edges", action="store_true")
     ap.add_argument("--rkl2", action="store_true", help="time.viscous: rkl2")
     ap.add_argument("--step-independent", action="store_true")
+    ap.add_argument("--filter-sigma", type=float, help="solver.filter_sigma (default: config)")
+    ap.add_argument("--kernel-width", type=float, help="body.kernel_width (default: config)")
     ap.add_argument("--inputs", default="mode1,mode3")
     ap.add_argument("--mach", type=float, default=0.2)
     ap.add_argument("--baseflow-tol", type=float, default=1e-3)
@@ -61,6 +63,9 @@ def main(argv=None):
         solver["viscous"] = "rkl2"
     if args.step_independent:
         solver["step_independent"] = True
+    if args.filter_sigma is not None:
+        solver["filter_sigma"] = args.filter_sigma
+    body = {} if args.kernel_width is None else {"kernel_width": args.kernel_width}
     with open(ROOT / "config" / "config.yaml") as fh:
         config = yaml.safe_load(fh)
     config = merge(
@@ -68,6 +73,7 @@ def main(argv=None):
         {
             "grid": grid,
             "solver": solver,
+            "body": body,
             "mach": [args.mach],
             "baseflow": {"local_time_step": True, "residual_tol": args.baseflow_tol},
             "pulse": {"t_end": args.t_end},
@@ -81,7 +87,8 @@ def main(argv=None):
     t0 = time.perf_counter()
     if not base.exists():
         run_baseflow(cases.baseflow_case(config, args.mach), base)
-    result = {"grid": grid, "solver": solver, "baseflow_s": round(time.perf_counter() - t0, 1)}
+    wall = round(time.perf_counter() - t0, 1)
+    result = {"grid": grid, "solver": solver, "body": body, "baseflow_s": wall}
     for label in args.inputs.split(","):
         run = out / f"{label}.nc"
         t0 = time.perf_counter()
