@@ -290,6 +290,15 @@ def _smoothstep(s: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     return e, e1, e2
 
 
+def _envelope(tau: np.ndarray, tr: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The smooth start over time tr (:func:`_smoothstep` of tau / tr) and its tau-derivatives;
+    1, 0, 0 for tr = 0 (an abrupt start)."""
+    if tr > 0:
+        e, e1, e2 = _smoothstep(tau / tr)
+        return e, e1 / tr, e2 / tr**2
+    return np.ones_like(tau), np.zeros_like(tau), np.zeros_like(tau)
+
+
 @dataclass(frozen=True)
 class Sinusoid(Maneuver):
     """W = amplitude env(t) sin(omega (t - t_start) + phase) for t >= t_start, 0 before.
@@ -326,12 +335,7 @@ class Sinusoid(Maneuver):
         on = tau >= 0.0
         ph = w * tau + self.phase
         sn, cs = np.sin(ph), np.cos(ph)
-        tr = self.ramp_periods * self.period
-        if tr > 0:
-            e, e1, e2 = _smoothstep(tau / tr)
-            e1, e2 = e1 / tr, e2 / tr**2
-        else:
-            e, e1, e2 = np.ones_like(tau), np.zeros_like(tau), np.zeros_like(tau)
+        e, e1, e2 = _envelope(tau, self.ramp_periods * self.period)
         amp = self.amplitude
         W = amp * e * sn
         Wd = amp * (e1 * sn + e * w * cs)
@@ -475,12 +479,7 @@ class Multisine(Maneuver):
             s0 += a * sn
             s1 += a * w * cs
             s2 -= a * w * w * sn
-        tr = self.ramp_periods * self.period
-        if tr > 0:
-            e, e1, e2 = _smoothstep(tau / tr)
-            e1, e2 = e1 / tr, e2 / tr**2
-        else:
-            e, e1, e2 = np.ones_like(tau), np.zeros_like(tau), np.zeros_like(tau)
+        e, e1, e2 = _envelope(tau, self.ramp_periods * self.period)
         W = e * s0
         Wd = e1 * s0 + e * s1
         Wdd = e2 * s0 + 2.0 * e1 * s1 + e * s2
