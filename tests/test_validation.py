@@ -338,3 +338,40 @@ def test_summary_table_has_every_error_and_pass_flags():
     ):
         assert col in table.columns
     assert bool(row["pulse_ok"]) and bool(row["bode_ok"]) and bool(row["maneuver_combined_ok"])
+
+
+def test_mach_sweep_table_compares_the_fast_lift_with_piston_theory():
+    """A fixture run whose lift is exactly piston theory's D W_dot (plus the quasi-steady C_W W)
+    at each Mach number: the table's ratio at the sample of peak W_dot is C_W W / (D W_dot) + 1,
+    its piston_peak scales as 1/M, its C_W is the model's, and the even mode's piston lift is 0."""
+    from flexwing.theory import piston_theory_D_wdot
+
+    t = np.linspace(0.0, 2.0, 2001)
+    comps, models = [], []
+    for mach in (0.1, 0.2, 0.3):
+        for label in ("mode1", "mode2", "plunge"):
+            man = maneuver_from_dict(dict(RAMP))
+            W, Wd, _ = man(t)
+            cl = piston_theory_D_wdot(label, mach) * Wd + 2.0 * W
+            comps.append(
+                xr.Dataset(
+                    {"cl_dns": ("time", cl), "W": (("input", "time"), W[None, :])},
+                    coords={"time": t, "input": [label]},
+                    attrs={"mach": mach},
+                )
+            )
+            models.append(fixture_model(label, C_W=2.0, mach=mach))
+    table = validation.mach_sweep_table(comps, models, RAMP, fast_window=0.5)
+    assert len(table) == 9 and list(table.columns[:3]) == ["mach", "input", "peak_cl"]
+    odd = table[table["input"] != "mode2"]
+    i = int(np.argmax(np.abs(maneuver_from_dict(dict(RAMP))(t)[1])))
+    W_i = maneuver_from_dict(dict(RAMP))(t)[0][i]
+    expect = 1.0 + 2.0 * W_i / odd["piston_peak"].values
+    assert odd["peak_over_piston"].values == pytest.approx(expect, rel=1e-12)
+    for label in ("mode1", "plunge"):
+        rows = table[table["input"] == label]
+        assert (rows["piston_peak"] * rows["mach"]).values == pytest.approx(
+            [rows["piston_peak"].values[0] * 0.1] * 3, rel=1e-12
+        )
+    assert np.all(table[table["input"] == "mode2"]["piston_peak"] == 0.0)
+    assert np.all(table["C_W"] == 2.0)

@@ -31,6 +31,7 @@ from .labels import mode_number
 from .lti import wrap_degrees
 from .maneuvers import base_frequency, maneuver_from_dict
 from .provenance import provenance_attrs
+from .theory import piston_theory_D_wdot
 
 __all__ = [
     "fit_window",
@@ -388,6 +389,43 @@ def mode_sweep_table(comparisons: Sequence[xr.Dataset], fast_window: float):
             }
         )
     return pd.DataFrame.from_records(rows, columns=["k", "peak", "final", "peak_rom", "final_rom"])
+
+
+def mach_sweep_table(
+    comparisons: Sequence[xr.Dataset], models: Sequence, pulse: Mapping, fast_window: float
+):
+    """One row per (Mach number, input) of a pulse sweep: the signed extreme lift of the fast
+    response (``peak_cl``), the DNS lift and piston theory's at the output sample of peak W_dot
+    (``cl_at_peak_wdot``, ``piston_peak``, their ratio), and the model's quasi-steady ``C_W``
+    and C_Wdot. ``comparisons`` are :func:`lift_comparison` datasets of the pulses, ``models``
+    the matching models, ``pulse`` the pulse maneuver (dict). Sorted by input, then Mach."""
+    import pandas as pd
+
+    man = maneuver_from_dict(dict(pulse))
+    rows = []
+    for comp, model in zip(comparisons, models, strict=True):
+        label = str(comp["input"].values[0])
+        mach = float(comp.attrs["mach"])
+        t = comp["time"].values
+        wdot = man(t)[1]
+        i = int(np.argmax(np.abs(wdot)))
+        piston = piston_theory_D_wdot(label, mach) * float(wdot[i])
+        cl = comp["cl_dns"].values
+        rows.append(
+            {
+                "mach": mach,
+                "input": label,
+                "peak_cl": pulse_features(comp, fast_window)["peak"],
+                "cl_at_peak_wdot": float(cl[i]),
+                "piston_peak": piston,
+                "peak_over_piston": float(cl[i] / piston) if piston else math.nan,
+                "t_peak_wdot": float(t[i]),
+                "C_W": float(model.C_W),
+                "C_Wdot": float(model.C_Wdot),
+            }
+        )
+    table = pd.DataFrame.from_records(rows)
+    return table.sort_values(["input", "mach"]).reset_index(drop=True)
 
 
 # --------------------------------------------------------------------------------------------

@@ -206,3 +206,32 @@ rule thickness_trend:
         dpi=config["figures"]["dpi"],
     script:
         "../scripts/thickness_trend.py"
+
+
+# Target `mach_sweep` (issue 22; `--configfile config/mach_sweep.yaml`): the pulse of every input
+# at every Mach number against piston theory, with the quasi-steady coefficients.
+
+
+rule mach_sweep_table:
+    input:
+        pulses=expand(f"{VAL}/pulse_{{input}}.nc", mach=MACHS, input=INPUTS),
+        models=expand(f"{ROM}/{{input}}.nc", mach=MACHS, input=INPUTS),
+    output:
+        table=f"{TAB}/mach_sweep.csv",
+    log:
+        f"{LOGS}/tables/mach_sweep.log",
+    conda:
+        "../../envs/flexwing.yaml"
+    params:
+        pulse=cases.pulse_maneuver(config),
+        fast_window=config["figures"]["fast_window"],
+    script:
+        "../scripts/mach_sweep.py"
+
+
+rule mach_sweep:
+    input:
+        f"{TAB}/mach_sweep.csv",
+        expand(f"{FIG}/pulse_vs_mach.{{ext}}", ext=["png", "pdf"])
+        if len(MACHS) >= 2
+        else [],

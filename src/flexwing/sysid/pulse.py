@@ -44,6 +44,7 @@ from .. import rom
 from ..labels import mode_number
 from ..lti import lsim_foh
 from ..model import PulseModel
+from ..theory import piston_theory_D_wdot
 from . import coefficients, era
 from . import refine as refine_mod
 
@@ -688,7 +689,7 @@ def _diagnostics(
     }
     k = mode_number(rec.label)
     if k is not None and np.isfinite(mach) and mach > 0:
-        diag["piston_theory_D_wdot"] = -8.0 / (k * np.pi * mach) if k % 2 else 0.0
+        diag["piston_theory_D_wdot"] = piston_theory_D_wdot(rec.label, mach)
     return diag
 
 
