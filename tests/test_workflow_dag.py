@@ -78,10 +78,10 @@ def test_multisine_excitation_plans_one_validation_run_per_input_and_the_check_b
 
 
 def test_mach_sweep_target_plans_pulses_and_models_at_every_mach_number():
-    """`snakemake --configfile config/mach_sweep.yaml mach_sweep`: modes 1-2 and plunge at three
-    Mach numbers, pulses and models only (no sine runs), the table and the Mach figure."""
+    """`snakemake mach_sweep --configfile config/mach_sweep.yaml`: modes 1 and 2 at three Mach
+    numbers, pulses and models only (no sine runs), the table and the Mach figure."""
     counts = job_counts("mach_sweep", "--configfile", "config/mach_sweep.yaml")
-    check(counts, {"baseflow": 3, "pulse": 9, "identify": 9, "pulse_check": 9,
+    check(counts, {"baseflow": 3, "pulse": 6, "identify": 6, "pulse_check": 6,
                    "mach_sweep_table": 1, "pulse_vs_mach": 1, "sine": 0})  # fmt: skip
 
 
