@@ -9,4 +9,8 @@ modes: [1, 2]
 # settling check, relative to that lift, fails at M = 0.3 (drift 1.18 % of 0.00069 against 1 %)
 rigid: []
 mach: [0.1, 0.2, 0.3]
+# the step grows with M (acoustic limit), and the stage blend's steady state moves with the step
+# (docs/dns.md): with it mode 1's C_W fell 4 % per 0.1 in M on this grid. The step-independent
+# blend keeps the Mach trend physical.
+solver: {step_independent: true}
 figures: {pulse_inputs: [mode1, mode2]}
