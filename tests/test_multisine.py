@@ -48,6 +48,7 @@ def test_multisine_derivatives_are_those_of_its_W_and_it_repeats_every_base_peri
     assert np.max(np.abs(d(lambda s: m(s)[0], t) - Wd)) < 1e-9
     assert np.max(np.abs(d(lambda s: m(s)[1], t) - Wdd)) < 1e-8
     late = t[t > m.period]
+    # round-off: the sine arguments (up to ~250) carry ~250 eps, times the amplitude 1e-3
     assert np.allclose(m(late)[0], m(late + m.period)[0], rtol=0, atol=1e-15)
     assert m(np.array([-1.0, 0.0]))[0].tolist() == [0.0, 0.0]  # at rest until t_start
 
@@ -68,7 +69,9 @@ def test_default_phases_keep_the_peak_near_the_lowest_a_phase_grid_finds():
         y = np.sin(om[None, :, None] * t + p[:, :, None]).sum(axis=1)
         best = min(best, float(np.max(np.abs(y), axis=1).min()))
     assert peak <= 1.02 * best
-    assert best < 2.6  # the grid's minimum is far below the in-phase 4
+    # numerics of the reference: four sines of rms sqrt(2) a at a good multisine's crest factor
+    # (at most about 1.8, Schroeder 1970) peak below 1.8 sqrt(2) a = 2.55 a
+    assert best < 2.6
 
 
 def test_multisine_round_trips_and_refuses_bad_parameters():
