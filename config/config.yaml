@@ -57,6 +57,12 @@ maneuvers:
 # default 3 gave mode 3 order 14 at e 2.2 %, above the 1 % target.
 sysid: {order: null, order_slack: 1.0}
 
+# Lift feedback (target `control`, not in `all`): an LQG servo on the reduced models of every
+# mode (control.inputs null), closed-loop DNS of a lift step and of a multisine reference,
+# beside the same loop on the models.
+control: {inputs: null, sample_time: 0.05, cl_step: 0.0032, w_max: 0.0035, w_ddot_max: 0.003,
+          integral_time: 1.0, t_end: 15.0}
+
 validation:
   pulse_error_max: 0.01
   bode_magnitude_rel_max: 0.10

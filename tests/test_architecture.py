@@ -95,6 +95,11 @@ def test_the_graph_is_read():
         ("flexwing.labels", ["flexwing.dns", "flexwing.maneuvers", "flexwing.rom"]),
         ("flexwing.schema", ["flexwing.dns", "flexwing.config", "flexwing.labels"]),
         ("flexwing.ncio", ["flexwing.dns", "flexwing.rom"]),
+        # the controller file: written by control, run by the DNS, so it may import neither
+        (
+            "flexwing.discrete",
+            ["flexwing.dns", "flexwing.control", "flexwing.rom", "flexwing.model"],
+        ),
         ("flexwing.model", ["flexwing.rom", "flexwing.sysid", "flexwing.dns"]),
         ("flexwing.lti", ["flexwing.rom", "flexwing.sysid", "flexwing.model", "flexwing.dns"]),
         ("flexwing.rom", ["flexwing.sysid", "flexwing.dns", "flexwing.validation"]),

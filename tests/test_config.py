@@ -51,11 +51,12 @@ def test_default_config_is_the_laptop_campaign(default):
 def test_every_shipped_config_and_study_validates_and_builds_valid_cases():
     """config.yaml, the paper overlay and every study of config/studies build valid DNS cases;
     the user's config/ holds only what a user edits."""
-    shipped = ["config.yaml", "converged.yaml", "mach_sweep.yaml", "paper.yaml"]
+    shipped = ["config.yaml", "converged.yaml", "mach_sweep.yaml", "paper.yaml", "paper_pulse.yaml"]
     assert sorted(p.name for p in (ROOT / "config").glob("*.yaml")) == shipped
     studies = sorted(p.stem for p in STUDIES.glob("*.yaml"))
     assert {"default", "fine", "thickness", "consistent", "lean_t2", "lean_t09"} <= set(studies)
-    for extra in ([], ["config/paper.yaml"], ["config/converged.yaml"], ["config/mach_sweep.yaml"]):
+    overlays = ["paper.yaml", "converged.yaml", "mach_sweep.yaml", "paper_pulse.yaml"]
+    for extra in [[]] + [[f"config/{name}"] for name in overlays]:
         config = load(*extra)
         assert sorted(config["studies"]) == studies
         all_cases = cases.all_cases(config, grid_convergence=True)

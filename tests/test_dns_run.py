@@ -180,3 +180,90 @@ def test_checkpoint_without_momentum_balance_is_not_resumed(base, tmp_path):
     ds = run_forced(TINY, out, base, log=log)
     assert "predates the momentum-balance lift" in log.getvalue()
     assert np.all(np.isfinite(ds.cl.values))
+
+
+# --------------------------------------------------------------------------- closed loop
+def _loop_case(t_end=1.0, dt_output=0.01, sample_time=0.05, **extra):
+    return dict(
+        TINY,
+        inputs={"mode1": {"kind": "commanded", "sample_time": sample_time}},
+        feedback={
+            "reference": {"kind": "linear_ramp", "w_max": 0.003, "a": 100.0, "t1": 0.05, "t2": 0.06}
+        },
+        time={"t_end": t_end, "dt_output": dt_output},
+        **extra,
+    )
+
+
+def _integral_controller(path, dt=0.05):
+    """u = -0.5 e, e[k+1] = e[k] + dt (r - y_prev): a crude integral loop on mode 1's W_ddot."""
+    from flexwing.discrete import DiscreteLTI, save_discrete
+
+    ctrl = DiscreteLTI(
+        [[1.0]], [[dt, -dt]], [[-0.5]], [[0.0, 0.0]], dt, ["r", "C_L_prev"], ["W_ddot_mode1"]
+    )
+    return save_discrete(ctrl, path)
+
+
+def test_closed_loop_reads_the_recorded_lift_of_the_previous_sample(base, tmp_path):
+    ctrl = _integral_controller(tmp_path / "ctrl.nc")
+    ds = run_forced(_loop_case(), tmp_path / "loop.nc", base, controller=ctrl)
+    every = 5
+    measured = ds["cl_measured"].values
+    assert measured.size == ds.sizes["time"] // every + 1
+    # what the controller read at sample j is the file's lift at sample j - 1, to the bit
+    np.testing.assert_array_equal(measured[1:], ds["cl"].values[::every][: measured.size - 1])
+    assert measured[0] == 0.0
+    # the commands: W_ddot held over each sample, W from their exact double integral
+    e, u = 0.0, []
+    for j, y in enumerate(measured):
+        u.append(-0.5 * e)
+        e += 0.05 * (float(ds["cl_reference"].values[j * every]) - y)
+    w_ddot = ds["W_ddot"].sel(input="mode1").values
+    np.testing.assert_allclose(w_ddot[::every][: len(u)], u, rtol=1e-12, atol=1e-18)
+    assert np.any(np.abs(u) > 0) and np.isfinite(ds["cl"].values).all()
+    assert ds.attrs["controller_key"] and ds.attrs["controller_dt"] == 0.05
+
+
+def test_closed_loop_case_errors_name_the_key(base, tmp_path):
+    ctrl = _integral_controller(tmp_path / "ctrl.nc")
+    case = _loop_case()
+    del case["feedback"]
+    with pytest.raises(CaseError, match="feedback"):
+        run_forced(case, tmp_path / "a.nc", base, controller=ctrl)
+    with pytest.raises(CaseError, match="time.dt_output"):
+        run_forced(_loop_case(dt_output=0.03), tmp_path / "b.nc", base, controller=ctrl)
+    with pytest.raises(CaseError, match="inputs.mode1"):
+        run_forced(_loop_case(sample_time=0.1), tmp_path / "c.nc", base, controller=ctrl)
+    bad = _loop_case()
+    bad["feedback"] = {"reference": {"kind": "linear_ramp", "w_max": 1.0}}
+    with pytest.raises(CaseError, match="feedback.reference"):
+        validate_case(bad)
+
+
+def test_closed_loop_sigkill_resume_matches_uninterrupted_run(base, tmp_path):
+    ctrl = _integral_controller(tmp_path / "ctrl.nc")
+    case = _loop_case(t_end=20.0, run={"checkpoint_minutes": 0.002, "progress_seconds": 1.0})
+    case_file = tmp_path / "case.yaml"
+    case_file.write_text(yaml.safe_dump(case))
+    ref = run_forced(case, tmp_path / "ref.nc", base, controller=ctrl)
+    out = tmp_path / "run.nc"
+    ckpt = tmp_path / "run.nc.ckpt.npz"
+    cmd = _cli(case_file, out, base) + ["--controller", str(ctrl)]
+    proc = subprocess.Popen(cmd, stderr=subprocess.DEVNULL)
+    t0 = time.time()
+    while not ckpt.exists() and time.time() - t0 < 300 and proc.poll() is None:
+        time.sleep(0.01)
+    killed = proc.poll() is None
+    if killed:
+        time.sleep(0.5)  # past a few samples, so that the controller state is not the initial
+        os.kill(proc.pid, signal.SIGKILL)
+    proc.wait()
+    assert killed, "the run finished before it could be killed; make it longer"
+    assert ckpt.exists() and not out.exists()
+    subprocess.run(cmd, check=True, stderr=subprocess.DEVNULL)
+    with xr.open_dataset(out) as ds:
+        assert np.abs(ds.cl.values - ref.cl.values).max() <= 1e-12
+        np.testing.assert_array_equal(ds["cl_measured"].values, ref["cl_measured"].values)
+        np.testing.assert_array_equal(ds["W"].values, ref["W"].values)
+    assert not ckpt.exists()

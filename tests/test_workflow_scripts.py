@@ -203,3 +203,80 @@ def test_multisine_check_and_bode_scripts_read_a_multisine_run(tmp_path):
     with xr.open_dataset(tmp_path / "bode.nc") as b:
         assert b.attrs["excitation"] == "multisine"
         assert np.all(np.abs(b["magnitude_rel_error"].values) < 1e-4)
+
+
+def _loop_run(servo, task_ref, dt_out=0.01):
+    """A closed-loop run file as the DNS writes it, its lift that of the model's own loop
+    (synthetic: the summary must then find DNS and model equal)."""
+    from flexwing import control as fc
+
+    every = int(round(servo.dt / dt_out))
+    cl, u = fc.simulate_loop(servo, task_ref)
+    n = task_ref.size
+    t = np.arange((n - 1) * every + 1) * dt_out
+    rep = lambda a: np.repeat(a, every, axis=-1)[..., : t.size]  # noqa: E731
+    W = np.zeros_like(u)
+    Wd = np.zeros(u.shape[0])
+    for k in range(1, n):
+        W[:, k] = W[:, k - 1] + servo.dt * Wd + 0.5 * servo.dt**2 * u[:, k - 1]
+        Wd = Wd + servo.dt * u[:, k - 1]
+    return xr.Dataset(
+        {
+            "cl": ("time", rep(cl)),
+            "cl_reference": ("time", rep(task_ref)),
+            "W": (("input", "time"), rep(W)),
+            "W_ddot": (("input", "time"), rep(u)),
+            "cl_measured": ("sample", np.concatenate([[0.0], cl[:-1]])),
+        },
+        coords={"time": t, "input": servo.inputs},
+        attrs={"mach": 0.2},
+    )
+
+
+def test_servo_and_control_summary_scripts(tmp_path):
+    from conftest import load_campaign
+
+    from flexwing import control as fc
+    from flexwing.cases import control_inputs
+
+    cfg = load_campaign()
+    c = {**cfg["control"], "inputs": control_inputs(cfg)}
+    models = [
+        str(ROOT / "tests" / "data" / "default_M0.2" / f"mode{k}_reduced.nc") for k in (1, 2, 3)
+    ]
+    out = SimpleNamespace(controller=str(tmp_path / "servo.nc"), checks=str(tmp_path / "c.yaml"))
+    script("servo").main(mock(tmp_path, output=out, params={"control": c}, models=models))
+    checks = yaml.safe_load(open(out.checks))
+    assert checks["stable"] and checks["design"]["inputs"] == ["mode1", "mode2", "mode3"]
+    from flexwing.discrete import load_discrete
+
+    servo = fc.servo_from(
+        load_discrete(out.controller), rom.combine([rom.load_model(p) for p in models])
+    )
+    runs = []
+    k = np.arange(301)
+    refs = {
+        "tracking_step": np.where(k >= 20, c["cl_step"], 0.0),
+        "tracking_multisine": c["cl_step"] * np.sin(0.5 * 0.05 * k),
+    }
+    for task, ref in refs.items():
+        path = tmp_path / f"{task}.nc"
+        _loop_run(servo, ref).to_netcdf(path)
+        runs.append(str(path))
+    summ = SimpleNamespace(
+        table=str(tmp_path / "control_summary.csv"),
+        png=str(tmp_path / "cl.png"),
+        pdf=str(tmp_path / "cl.pdf"),
+    )
+    script("control_summary").main(
+        mock(tmp_path, output=summ, params={"control": c, "dpi": 50},
+             controller=[out.controller], checks=[out.checks], runs=runs, models=models)
+    )  # fmt: skip
+    table = pd.read_csv(summ.table)
+    assert list(table["task"]) == ["tracking_step", "tracking_multisine"]
+    required = {"task", "controller", "dns_vs_rom_nrmse_cl", "steady_error", "peak_reduction",
+                "rms_reduction"}  # fmt: skip
+    assert required <= set(table.columns)
+    assert (table["dns_vs_rom_nrmse_cl"] < 1e-9).all()  # the run is the model's own loop
+    assert table.loc[0, "steady_error"] < 0.02 and np.isnan(table.loc[1, "steady_error"])
+    assert Path(summ.png).stat().st_size > 10_000

@@ -248,6 +248,47 @@ def maneuver_case(config: Mapping, mach: str | float, name: str) -> dict:
     return _forced(config, mach_value(config, mach), inputs, man["t_end"], man["dt_output"])
 
 
+# ---- closed-loop control (target `control`)
+
+CONTROL_TASKS = ("tracking_step", "tracking_multisine")
+
+
+def control_inputs(config: Mapping) -> list[str]:
+    """The modes the controller commands: control.inputs, or every mode of the campaign."""
+    return list(config["control"]["inputs"] or [f"mode{k}" for k in config["modes"]])
+
+
+def control_reference(config: Mapping, task: str) -> dict:
+    """The lift reference of a closed-loop task, as a maneuver dict (its W is C_L)."""
+    c = config["control"]
+    if task == "tracking_step":  # a step over 0.01 c/U, C2-smooth (the pulse's ramp shape)
+        t1 = float(c["step_time"])
+        return {"kind": "linear_ramp", "w_max": float(c["cl_step"]), "a": 1000.0,
+                "t1": t1, "t2": t1 + 0.01}  # fmt: skip
+    if task == "tracking_multisine":
+        om = [float(w) for w in c["multisine_omega"]]
+        return {
+            "kind": "multisine",
+            "amplitude": float(c["cl_step"]) / math.sqrt(len(om)),
+            "omegas": om,
+            "phases": list(low_peak_phases(om)),
+            "ramp_periods": 0.25,
+        }
+    raise ConfigError("control", f"unknown closed-loop task {task!r} (one of {CONTROL_TASKS})")
+
+
+def closed_loop_case(config: Mapping, mach: str | float, task: str) -> dict:
+    """Closed-loop DNS of one task: the controlled inputs commanded by the controller file."""
+    c = config["control"]
+    inputs = {
+        k: {"kind": "commanded", "sample_time": float(c["sample_time"])}
+        for k in control_inputs(config)
+    }
+    case = _forced(config, mach_value(config, mach), inputs, c["t_end"], c["dt_output"])
+    case["feedback"] = {"reference": control_reference(config, task)}
+    return case
+
+
 # ---- grid convergence of one pulse
 
 

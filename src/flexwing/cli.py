@@ -21,6 +21,9 @@ def _parser() -> argparse.ArgumentParser:
     d.add_argument("case", help="case YAML file")
     d.add_argument("--out", required=True, help="output netCDF (run file)")
     d.add_argument("--baseflow", help="base-flow netCDF (computed first when missing)")
+    d.add_argument(
+        "--controller", help="controller netCDF (flexwing.discrete): run the loop closed"
+    )
     st = sub.add_parser("steady", help="steady flow past the plate held at constant inputs")
     st.add_argument("case", help="case YAML file (inputs of kind 'constant')")
     st.add_argument("--out", required=True, help="output netCDF (steady flow, lift, drag)")
@@ -91,7 +94,10 @@ def main(argv=None) -> int:
             base = args.baseflow or str(Path(args.out).with_name(Path(args.out).stem + "_base.nc"))
             if not Path(base).exists():
                 run_baseflow(case, base, log=sys.stderr)
-            run_forced(case, args.out, base, log=sys.stderr, checkpoint_path=args.checkpoint)
+            run_forced(
+                case, args.out, base, log=sys.stderr, checkpoint_path=args.checkpoint,
+                controller=args.controller,
+            )  # fmt: skip
     except CaseError as exc:
         print(f"flexwing: invalid case: {exc}", file=sys.stderr)
         return 2

@@ -265,6 +265,20 @@ def check_config(config: Mapping) -> list[str]:
                 + (f"it runs with {kept}" if kept else "the maneuver is skipped")
             )
 
+    c = config.get("control")
+    if c is not None and config["modes"]:
+        modes = [f"mode{k}" for k in config["modes"]]
+        absent = [k for k in (c["inputs"] or modes) if k not in modes]
+        if absent:
+            raise ConfigError(
+                "control.inputs", f"{absent} are not identified in this campaign (modes)"
+            )
+        ratio = c["sample_time"] / c["dt_output"]
+        if round(ratio) < 2 or abs(ratio - round(ratio)) > 1e-9 * ratio:
+            raise ConfigError(
+                "control.sample_time", f"must be a multiple (>= 2) of control.dt_output "
+                f"{c['dt_output']}, got {c['sample_time']}"
+            )  # fmt: skip
     fm = config["figures"]["mach"]
     if fm is not None and tag(fm) not in mach_tags(config):
         raise ConfigError("figures.mach", f"{fm} is not one of mach = {config['mach']}")

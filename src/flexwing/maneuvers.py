@@ -32,6 +32,7 @@ __all__ = [
     "Tabulated",
     "Still",
     "Constant",
+    "Commanded",
     "linear_ramp",
     "ramp_hold",
     "maneuver_from_dict",
@@ -614,8 +615,68 @@ class Constant(Maneuver):
         return (0.0, 0.0)
 
 
+class Commanded(Maneuver):
+    """An input driven by a sampled controller: W_ddot held constant over each sample of
+    length ``sample_time`` (zero-order hold), W and W_dot integrated exactly from rest, so both
+    are continuous. :meth:`command` appends the next sample's W_ddot; until the first command,
+    and before t = 0, the input is at rest. Beyond the last commanded sample the last one is
+    held (the runner commands each sample before stepping into it)."""
+
+    kind: ClassVar[str] = "commanded"
+
+    def __init__(self, sample_time: float):
+        self.sample_time = _check_finite("sample_time", sample_time)
+        if not self.sample_time > 0.0:
+            raise ValueError("maneuver parameter 'sample_time' must be > 0")
+        self.commands: list[float] = []
+        self._W = [0.0]  # W, W_dot at the start of each sample
+        self._Wd = [0.0]
+
+    def command(self, w_ddot: float) -> None:
+        """Hold W_ddot = w_ddot over the next sample."""
+        u = _check_finite("w_ddot", w_ddot)
+        T = self.sample_time
+        self.commands.append(u)
+        self._W.append(self._W[-1] + T * self._Wd[-1] + 0.5 * T * T * u)
+        self._Wd.append(self._Wd[-1] + T * u)
+
+    def restore(self, commands) -> None:
+        """Replay a command history (a checkpoint's): the same floats, the same state."""
+        self.commands, self._W, self._Wd = [], [0.0], [0.0]
+        for u in np.asarray(commands, dtype=float).ravel():
+            self.command(float(u))
+
+    def __call__(self, t):
+        tt = np.asarray(t, dtype=float)
+        n = len(self.commands)
+        if n == 0:
+            z = np.zeros(np.shape(tt))
+            return _out(t, z, z, z)
+        # right-continuous at the sample times (t = k T up to round-off starts sample k)
+        k = np.clip(np.floor(tt / self.sample_time + 1e-9), 0, n - 1).astype(int)
+        s = np.clip(tt - k * self.sample_time, 0.0, None)
+        u = np.asarray(self.commands)[k]
+        W0, Wd0 = np.asarray(self._W)[k], np.asarray(self._Wd)[k]
+        rest = tt < 0.0
+        W = np.where(rest, 0.0, W0 + Wd0 * s + 0.5 * u * s * s)
+        Wd = np.where(rest, 0.0, Wd0 + u * s)
+        Wdd = np.where(rest, 0.0, u)
+        return _out(t, W, Wd, Wdd)
+
+    def dt_limit(self, t):
+        return np.inf  # the runner lands on every sample time
+
+    @property
+    def t_active(self):
+        return (0.0, self.sample_time * len(self.commands))
+
+    def to_dict(self):
+        return {"kind": self.kind, "sample_time": float(self.sample_time)}
+
+
 _KINDS: dict[str, type[Maneuver]] = {
-    c.kind: c for c in (LinearRamp, RampHold, Sinusoid, Multisine, Tabulated, Still, Constant)
+    c.kind: c
+    for c in (LinearRamp, RampHold, Sinusoid, Multisine, Tabulated, Still, Constant, Commanded)
 }
 
 
@@ -629,6 +690,13 @@ def maneuver_from_dict(d: dict) -> Maneuver:
     if kind not in _KINDS:
         raise ValueError(f"unknown maneuver 'kind' {kind!r} (one of {sorted(_KINDS)})")
     cls = _KINDS[kind]
+    if cls is Commanded:
+        extra = sorted(set(d) - {"kind", "sample_time"})
+        if extra:
+            raise ValueError(f"unknown key {extra[0]!r} for maneuver kind 'commanded'")
+        if "sample_time" not in d:
+            raise ValueError("maneuver kind 'commanded' lacks required key 'sample_time'")
+        return Commanded(d["sample_time"])
     fields = {f.name: f for f in dataclasses.fields(cls) if f.init}
     params = {k: v for k, v in d.items() if k != "kind"}
     for k in params:

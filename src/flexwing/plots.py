@@ -488,3 +488,48 @@ def thickness_trend_figure(table):
             ax.set_ylabel("$C_L$ per unit $W$")
         axes[0].legend(loc="best", fontsize=6)
     return fig
+
+
+def closed_loop_figure(comparisons: Mapping[str, xr.Dataset], sensitivity: Mapping):
+    """Closed-loop lift tracking: per task (column) the reference, model-loop and DNS-loop
+    lift (top) and the deflections W_k of the commanded modes (bottom, DNS solid, model
+    dashed); last column the output sensitivity |S| of each design given in ``sensitivity``
+    (name -> (omega, |S|)) and, as vertical lines, the bandwidth limits z/2 of the RHP zeros
+    given as ``sensitivity["_limits"]`` (label -> frequency)."""
+    tasks = list(comparisons)
+    with paper_style():
+        fig, axes = plt.subplots(2, len(tasks) + 1, figsize=(4.0 * (len(tasks) + 1), 5.6),
+                                 squeeze=False)  # fmt: skip
+        for j, task in enumerate(tasks):
+            c = comparisons[task]
+            t = c["sample_time"].values
+            ax = axes[0, j]
+            ax.plot(t, c["r"].values, "k--", lw=1.0, label="reference")
+            ax.plot(t, c["cl_rom"].values, color="C0", lw=1.2, label="model loop")
+            ax.plot(t, c["cl_dns"].values, color="C3", lw=1.0, label="DNS loop")
+            ax.set_title(task.replace("_", " "))
+            ax.set_ylabel(r"$C_L$")
+            ax.legend(fontsize=7)
+            ax = axes[1, j]
+            for i, lab in enumerate(c["input"].values):
+                ax.plot(t, c["W_dns"].values[i], color=f"C{i}", lw=1.0, label=_label(str(lab)))
+                ax.plot(t, c["W_rom"].values[i], color=f"C{i}", lw=1.0, ls="--")
+            ax.set_xlabel(r"$tU/c$")
+            ax.set_ylabel(r"$W_k/c$")
+            ax.legend(fontsize=7)
+        ax = axes[0, -1]
+        limits = dict(sensitivity.get("_limits", {}))
+        for name, curve in sensitivity.items():
+            if name != "_limits":
+                ax.loglog(*curve, lw=1.2, label=name)
+        for lab, w in limits.items():
+            ax.axvline(w, color="0.5", ls=":", lw=1.0)
+            ax.text(w, ax.get_ylim()[1], f" {lab}", fontsize=7, va="top", rotation=90)
+        ax.axhline(2.0, color="k", ls="--", lw=0.8)
+        ax.set_xlabel(r"$\omega c/U$")
+        ax.set_ylabel(r"$|S|$")
+        ax.set_title("output sensitivity")
+        ax.legend(fontsize=7)
+        axes[1, -1].axis("off")
+        fig.tight_layout()
+    return fig

@@ -30,6 +30,7 @@ wildcard_constraints:
     name=labels.NAME_PATTERN,
     grid=labels.NAME_PATTERN,
     study=labels.NAME_PATTERN,
+    task="|".join(cases.CONTROL_TASKS),
 
 
 DNS = "results/dns/M{mach}"
@@ -93,6 +94,8 @@ def dns_case(kind):
             return cases.grid_baseflow_case(config, wildcards.grid)
         if kind == "grid_pulse":
             return cases.grid_pulse_case(config, wildcards.grid)
+        if kind == "closed_loop":
+            return cases.closed_loop_case(config, wildcards.mach, wildcards.task)
         if kind == "steady":
             return cases.steady_case(
                 config, wildcards.study, wildcards.grid, wildcards.input

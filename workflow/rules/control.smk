@@ -36,6 +36,73 @@ rule model_reduction:
         "../scripts/model_reduction.py"
 
 
+# Issue 21, parts 2-3: an LQG servo on the reduced models of control.inputs, its design checks,
+# closed-loop DNS of each task (the DNS reads the controller file) and the summary against the
+# same loop on the models.
+
+
+rule servo:
+    input:
+        models=expand(
+            "results/control/M{{mach}}/{input}_reduced.nc",
+            input=cases.control_inputs(config),
+        ),
+    output:
+        controller="results/control/M{mach}/servo.nc",
+        checks="results/control/M{mach}/servo_checks.yaml",
+    log:
+        f"{LOGS}/control/M{{mach}}/servo.log",
+    conda:
+        "../../envs/flexwing.yaml"
+    params:
+        control={**config["control"], "inputs": cases.control_inputs(config)},
+    script:
+        "../scripts/servo.py"
+
+
+use rule pulse as closed_loop with:
+    input:
+        baseflow=f"{DNS}/baseflow.nc",
+        controller="results/control/M{mach}/servo.nc",
+    output:
+        f"{DNS}/closed_loop/{{task}}.nc",
+    log:
+        f"{LOGS}/dns/M{{mach}}/closed_loop/{{task}}.log",
+    benchmark:
+        f"{BENCH}/dns/M{{mach}}/closed_loop/{{task}}.tsv"
+    params:
+        runner="closed_loop",
+        case=dns_case("closed_loop"),
+        checkpoint=f"{CKPT}/M{{mach}}/closed_loop/{{task}}.npz",
+
+
+rule control_summary:
+    input:
+        controller=expand("results/control/M{mach}/servo.nc", mach=MACHS),
+        checks=expand("results/control/M{mach}/servo_checks.yaml", mach=MACHS),
+        runs=expand(
+            f"{DNS}/closed_loop/{{task}}.nc", mach=MACHS, task=cases.CONTROL_TASKS
+        ),
+        models=expand(
+            "results/control/M{mach}/{input}_reduced.nc",
+            mach=MACHS,
+            input=cases.control_inputs(config),
+        ),
+    output:
+        table=f"{TAB}/control_summary.csv",
+        png=f"{FIG}/closed_loop.png",
+        pdf=f"{FIG}/closed_loop.pdf",
+    log:
+        f"{LOGS}/control/control_summary.log",
+    conda:
+        "../../envs/flexwing.yaml"
+    params:
+        control=config["control"],
+        dpi=config["figures"]["dpi"],
+    script:
+        "../scripts/control_summary.py"
+
+
 rule control:
     input:
         expand(
@@ -43,3 +110,4 @@ rule control:
             mach=MACHS,
             input=[k for k in INPUTS if labels.mode_number(k)],
         ),
+        f"{TAB}/control_summary.csv",

@@ -322,6 +322,43 @@ properties:
       refine_max_samples: {type: integer, minimum: 100, description: "samples the refinement uses (tail strided)"}
       fast_seed: {type: number, minimum: 0, description: "extra real pole seeded at -fast_seed / pulse width (0 - none)"}
 
+  control:
+    description: >
+      Lift feedback (target `control`, issue 21): an LQG servo with integral action designed on
+      the reduced models (flexwing.control.design_servo), its design checks, and closed-loop
+      DNS and model runs of each task. Bryson weights: 1/w_max^2 on each W, 1/w_ddot_max^2 on
+      each W_ddot, 1/cl_step^2 on the tracking error and 1/(cl_step integral_time)^2 on its
+      integral.
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      inputs:
+        description: the modes used together as actuators (identified in the campaign); null for every mode of `modes`
+        type: [array, "null"]
+        items: {$ref: "#/$defs/input_label"}
+        minItems: 1
+        uniqueItems: true
+        default: null
+      sample_time: {$ref: "#/$defs/positive", default: 0.05, description: "controller sample time (c/U); a multiple (>= 2) of dt_output"}
+      dt_output: {$ref: "#/$defs/positive", default: 0.01, description: "output spacing of the closed-loop runs"}
+      cl_step: {$ref: "#/$defs/positive", default: 0.0032, description: "lift step of the tracking task and the design's lift scale (about C_W of mode 1 times the pulse amplitude: the linear range)"}
+      w_max: {$ref: "#/$defs/positive", default: 0.0035, description: "deflection scale of the design (chords)"}
+      w_ddot_max: {$ref: "#/$defs/positive", default: 0.003, description: "acceleration scale of the design (per (c/U)^2); sets the bandwidth"}
+      integral_time: {$ref: "#/$defs/positive", default: 1.0, description: "integral-action time scale (c/U)"}
+      noise_ratio: {$ref: "#/$defs/positive", default: 0.01, description: "measurement noise of the Kalman filter relative to cl_step"}
+      t_end: {$ref: "#/$defs/positive", default: 15.0, description: "length of each closed-loop run (c/U)"}
+      step_time: {type: number, minimum: 0, default: 1.0, description: "time of the reference step (c/U)"}
+      multisine_omega:
+        description: frequencies of the multisine reference (within the design bandwidth)
+        type: array
+        items: {$ref: "#/$defs/positive"}
+        minItems: 1
+        uniqueItems: true
+        default: [0.25, 0.5, 0.75]
+      tracking_max: {$ref: "#/$defs/positive", default: 0.02, description: "acceptance: steady tracking error (fraction of the step)"}
+      nrmse_max: {$ref: "#/$defs/positive", default: 0.10, description: "acceptance: NRMSE of tracking and of DNS against the model's closed loop"}
+
   validation:
     description: acceptance thresholds reported in rom_summary.csv (pass/fail columns)
     type: object

@@ -3,6 +3,7 @@
 
 - baseflow: the steady base flow of one Mach number and grid;
 - forced: a forced DNS restarted from the base flow (input `baseflow`);
+- closed_loop: the same with the inputs commanded by the controller file (input `controller`);
 - steady: the plate held at one constant input until steady (check 6), from rest or, under the
   study's `sequence`, from the coarser grid's flow (input `initial`).
 
@@ -23,6 +24,11 @@ def main(snakemake):
         run_dns_job(snakemake, run_baseflow, "baseflow")
     elif kind == "forced":
         run_dns_job(snakemake, run_forced, "dns", snakemake.input.baseflow)
+    elif kind == "closed_loop":
+        run_dns_job(
+            snakemake, partial(run_forced, controller=snakemake.input.controller), "closed loop",
+            snakemake.input.baseflow,
+        )  # fmt: skip
     elif kind == "steady":
         initial = snakemake.input.get("initial")
         run_dns_job(snakemake, partial(run_steady, initial=initial), "steady")

@@ -191,6 +191,14 @@ CASE_SCHEMA = {
             },
             "default": {},
         },
+        # closed loop (`run.run_forced` with a controller): the lift reference, a maneuver
+        # whose W is C_L; no default, absent from open-loop cases (their keys do not change)
+        "feedback": {
+            "type": "object",
+            "additionalProperties": False,
+            "required": ["reference"],
+            "properties": {"reference": {"type": "object"}},
+        },
         "run": {
             "type": "object",
             "additionalProperties": False,
@@ -245,6 +253,11 @@ def validate_case(case: dict) -> dict:
             maneuver_from_dict(man)
         except (ValueError, TypeError, KeyError) as exc:
             raise CaseError(f"case key 'inputs.{label}': {exc}") from None
+    if "feedback" in data:
+        try:
+            maneuver_from_dict(data["feedback"]["reference"])
+        except (ValueError, TypeError, KeyError) as exc:
+            raise CaseError(f"case key 'feedback.reference': {exc}") from None
     g = data["grid"]
     if g.get("align_edges") is False:
         del g["align_edges"]

@@ -16,6 +16,7 @@ again with the same case (matched by hash); the continuation is bitwise identica
 
 from __future__ import annotations
 
+import hashlib
 import json
 import math
 import sys
@@ -24,6 +25,8 @@ from pathlib import Path
 
 import numpy as np
 
+from ..discrete import DiscreteLTI, load_discrete
+from ..maneuvers import Commanded, maneuver_from_dict
 from ..ncio import write_netcdf_atomic
 from .case import CaseError, case_hash, case_yaml, output_times, validate_case
 from .forces import CV_BOXES
@@ -353,14 +356,99 @@ def _snapshot(solver, window):
     }
 
 
-def run_forced(case: dict, out, baseflow, *, log=None, checkpoint_path=None):
-    """Prescribed-input run restarted from `baseflow`; writes the run file `out` (netCDF)."""
+class _Loop:
+    """The closed loop of a forced run: a discrete controller (`flexwing.discrete`) that reads
+    the reference and the lift of the previous sample and commands W_ddot of its inputs (case
+    inputs of kind `commanded`) at every sample time, a multiple of time.dt_output.
+
+    The lift it reads is the momentum-balance lift of the run file at the previous sample
+    (central difference of the fluid momentum, available one output later): the loop's
+    one-sample delay makes what the controller saw and what the file records the same number.
+    """
+
+    def __init__(self, case: dict, controller, maneuvers: dict):
+        fb = case.get("feedback")
+        if fb is None:
+            raise CaseError("case key 'feedback': a closed-loop run needs feedback.reference")
+        self.ctrl = controller if isinstance(controller, DiscreteLTI) else load_discrete(controller)
+        self.ref = maneuver_from_dict(fb["reference"])
+        tm = case["time"]
+        if tm["dt_output_fine"] is not None and tm["t_fine"] > 0.0:
+            raise CaseError("case key 'time.t_fine': a closed-loop run needs uniform outputs (0)")
+        ratio = self.ctrl.dt / tm["dt_output"]
+        self.every = int(round(ratio))
+        if self.every < 2 or abs(ratio - self.every) > 1e-9 * ratio:
+            raise CaseError(
+                f"case key 'time.dt_output': the controller's sample time {self.ctrl.dt:g} must "
+                f"be a multiple (>= 2) of it, got {tm['dt_output']:g}"
+            )
+        if self.ctrl.inputs != ["r", "C_L_prev"]:
+            raise CaseError(f"controller inputs must be ['r', 'C_L_prev'], got {self.ctrl.inputs}")
+        self.labels = [o.removeprefix("W_ddot_") for o in self.ctrl.outputs]
+        for lab in self.labels:
+            m = maneuvers.get(lab)
+            if not isinstance(m, Commanded) or abs(m.sample_time - self.ctrl.dt) > 1e-12:
+                raise CaseError(
+                    f"case key 'inputs.{lab}': the controller commands it; it must be of kind "
+                    f"commanded with sample_time {self.ctrl.dt:g}"
+                )
+        self.maneuvers = maneuvers
+        self.measured: list[float] = []
+        text = json.dumps(
+            [self.ctrl.A.tolist(), self.ctrl.B.tolist(), self.ctrl.C.tolist(),
+             self.ctrl.D.tolist(), self.ctrl.dt]
+        )  # fmt: skip
+        self.key = hashlib.sha256(text.encode()).hexdigest()[:16]
+
+    def sample(self, k: int, t_out, mb) -> None:
+        """At output k: if it is a sample time, feed the controller and command the inputs."""
+        if k % self.every:
+            return
+        p = k - self.every  # the previous sample's output
+        y = 0.0 if p < 0 else float(momentum_balance_forces(t_out[: k + 1], mb[: k + 1])[1][p])
+        self.measured.append(y)
+        u = self.ctrl.step([float(self.ref(t_out[k])[0]), y])
+        for lab, uk in zip(self.labels, u, strict=True):
+            self.maneuvers[lab].command(float(uk))
+
+    def state(self) -> dict:
+        return {
+            "loop_x": self.ctrl.x.copy(),
+            "loop_measured": np.array(self.measured, dtype=float),
+            **{f"loop_u_{lab}": np.array(self.maneuvers[lab].commands) for lab in self.labels},
+        }
+
+    def restore(self, c) -> None:
+        self.ctrl.x = np.array(c["loop_x"], dtype=float)
+        self.measured = [float(v) for v in c["loop_measured"]]
+        for lab in self.labels:
+            self.maneuvers[lab].restore(c[f"loop_u_{lab}"])
+
+    def variables(self, t_out) -> dict:
+        ts = np.arange(len(self.measured)) * self.ctrl.dt
+        return {
+            "cl_reference": ("time", np.asarray(self.ref(t_out)[0], dtype=float),
+                             {"units": "1", "long_name": "lift coefficient reference"}),
+            "cl_measured": ("sample", np.asarray(self.measured),
+                            {"units": "1", "long_name": "lift read by the controller at the "
+                             "sample (that of the previous sample: one-sample delay)"}),
+            "sample_time": ("sample", ts, {"units": "c/U", "long_name": "controller sample time"}),
+        }  # fmt: skip
+
+
+def run_forced(case: dict, out, baseflow, *, log=None, checkpoint_path=None, controller=None):
+    """Prescribed-input run restarted from `baseflow`; writes the run file `out` (netCDF).
+
+    With `controller` (a `flexwing.discrete.DiscreteLTI` or its file) the run is closed-loop:
+    see `_Loop`; the case's `feedback.reference` is the lift reference (a maneuver whose W is
+    C_L)."""
     case = validate_case(case)
     if not case["inputs"]:
         raise CaseError("case key 'inputs': a forced run needs at least one input")
     out = Path(out)
     ckpt = _checkpoint_path(out, checkpoint_path)
     solver = build_solver(case, with_inputs=True)
+    loop = None if controller is None else _Loop(case, controller, solver.body.inputs)
     q_base, battrs = read_baseflow(baseflow, solver.gas)
     # a base flow marched with global or with local steps (baseflow.local_time_step): the same
     # steady state to the residual tolerance, so either one starts the forced run
@@ -383,7 +471,7 @@ def run_forced(case: dict, out, baseflow, *, log=None, checkpoint_path=None):
     cl = np.full(n_out + 1, np.nan)
     cd = np.full(n_out + 1, np.nan)
     mb = np.full((n_out + 1, 4), np.nan)  # momentum balance: S_D, S_L, P_x, P_y
-    run_key = case_hash(case)
+    run_key = case_hash(case) + ("" if loop is None else loop.key)
     k = 0
     dt_min, dt_max, wall_before = math.inf, 0.0, 0.0
     snaps = []
@@ -397,6 +485,8 @@ def run_forced(case: dict, out, baseflow, *, log=None, checkpoint_path=None):
             k = int(c["k"])
             cl[:k], cd[:k], mb[:k] = c["cl"][:k], c["cd"][:k], c["mb"][:k]
             dt_min, dt_max, wall_before = float(c["dt_min"]), float(c["dt_max"]), float(c["wall"])
+            if loop is not None:
+                loop.restore(c)
             _say(
                 log,
                 f"resumed from checkpoint {ckpt} at step {solver.step_count}, t = {solver.t:.6g}",
@@ -424,6 +514,8 @@ def run_forced(case: dict, out, baseflow, *, log=None, checkpoint_path=None):
             while snap_times and snap_times[0] <= solver.t + 1e-12:
                 snap_times.pop(0)
                 snaps.append(_snapshot(solver, case["run"]["snapshot_window"]))
+            if loop is not None:
+                loop.sample(k, t_out, mb)
             k += 1
             if k > n_out:
                 break
@@ -448,6 +540,7 @@ def run_forced(case: dict, out, baseflow, *, log=None, checkpoint_path=None):
                 step=np.array(solver.step_count), k=np.array(k), cl=cl, cd=cd, mb=mb,
                 dt_min=np.array(dt_min), dt_max=np.array(dt_max),
                 wall=np.array(wall_before + _time.perf_counter() - wall0),
+                **({} if loop is None else loop.state()),
             )  # fmt: skip
             last_ckpt = _time.perf_counter()
     wall = wall_before + _time.perf_counter() - wall0
@@ -482,6 +575,14 @@ def run_forced(case: dict, out, baseflow, *, log=None, checkpoint_path=None):
         time=t_out, cl=cl_mb, cd=cd_mb, inputs=inputs, attrs=attrs, snapshots=snaps,
         cl_kernel=cl, cd_kernel=cd,
     )  # fmt: skip
+    if loop is not None:
+        ds = ds.assign(loop.variables(t_out))
+        ds.attrs.update(
+            controller_file=str(controller) if not isinstance(controller, DiscreteLTI) else "",
+            controller_key=loop.key,
+            controller_dt=loop.ctrl.dt,
+            **{f"controller_{k}": str(v) for k, v in loop.ctrl.attrs.items()},
+        )
     write_netcdf_atomic(ds, out)
     if ckpt.exists():
         ckpt.unlink()

@@ -1,0 +1,161 @@
+"""flexwing.control's lift servo on known models (not DNS): the closed loop's eigenvalues are
+those of the LQR and the estimator (separation), the integral action removes the steady error
+of a mismatched plant, |S| = 1 at a single actuator's RHP zero (the interpolation constraint),
+the design checks of the multi-actuator servo, and the controller file's arrays run the same
+loop as the design (flexwing.discrete, what the DNS reads)."""
+
+from __future__ import annotations
+
+from dataclasses import replace
+from pathlib import Path
+
+import numpy as np
+import pytest
+from conftest import load_campaign
+
+from flexwing import control as fc
+from flexwing import rom
+from flexwing.discrete import DiscreteLTI, load_discrete, save_discrete
+from flexwing.maneuvers import Commanded, maneuver_from_dict
+from flexwing.model import PulseModel
+
+ROOT = Path(__file__).resolve().parents[1]
+DATA = ROOT / "tests" / "data" / "default_M0.2"
+DT = 0.05
+DESIGN = dict(w_max=0.0035, w_ddot_max=0.003, cl_scale=0.0032, integral_time=1.0)
+
+
+def _model(label, C_W, C_Wdot, poles, gains):
+    """Eq. 5 model with a diagonal transient: C_L = sum_i g_i x_i + C_W W + C_Wdot W_dot,
+    x_i' = p_i x_i + W_ddot."""
+    n = len(poles)
+    return PulseModel(
+        A=np.diag(poles), B=np.ones(n), C=np.asarray(gains, float), C_W=C_W, C_Wdot=C_Wdot,
+        C_Wddot=0.0, hsv=np.ones(n), order=n, order_reason="test", diagnostics={}, input=label,
+        mach=0.2, reynolds=100.0,
+    )  # fmt: skip
+
+
+@pytest.fixture(scope="module")
+def models():
+    """Mode-like models: an inverse response (H_W = C_W + C_Wdot s + ...: RHP zero near
+    -C_W/C_Wdot) for the odd ones, a slow lag without instantaneous lift for the even one."""
+    return [
+        _model("mode1", 1.8, -5.0, [-0.5, -3.0], [0.2, -0.1]),
+        _model("mode2", 1.8, 1.0, [-0.4, -2.0], [-1.5, 0.3]),
+        _model("mode3", 0.3, -1.5, [-0.6, -4.0], [0.05, 0.02]),
+    ]
+
+
+@pytest.fixture(scope="module")
+def servo(models):
+    return fc.design_servo(fc.combine(models), dt=DT, **DESIGN)
+
+
+def test_closed_loop_eigenvalues_are_the_lqr_and_estimator_ones(servo):
+    rho = fc.design_checks(servo)["closed_loop_spectral_radius"]
+    d = servo.design
+    assert rho < 1.0
+    # separation principle: the loop's slowest eigenvalue is the slower of the two designs
+    assert rho == pytest.approx(max(d["lqr_poles_max_abs"], d["estimator_poles_max_abs"]), abs=1e-9)
+
+
+def test_integral_action_removes_the_steady_error_of_a_mismatched_plant(models, servo):
+    wrong = [replace(m, C_W=1.2 * m.C_W) for m in models]  # 20 % more quasi-steady lift
+    detuned = fc.Servo(ss=servo.ss, plant=fc.sampled_plant(wrong, DT), dt=DT, inputs=servo.inputs)
+    r = np.full(2000, 0.0032)
+    for s in (servo, detuned):
+        cl, _ = fc.simulate_loop(s, r)
+        # the integral's mode decays as 0.99^k: after 2000 samples 1e-8 of the step is left
+        assert abs(cl[-1] / r[-1] - 1.0) < 1e-6
+    cl, w_ddot = fc.simulate_loop(servo, r)
+    W = np.cumsum(np.cumsum(w_ddot, axis=1), axis=1) * DT**2  # to O(dt) of the exact one
+    W_ss = np.array(servo.design["W_per_unit_lift"]) * r[-1]
+    np.testing.assert_allclose(W[:, -1], W_ss, rtol=0.05)  # the least weighted deflections
+    assert np.sum(W_ss * [m.C_W for m in models]) == pytest.approx(r[-1], rel=1e-12)
+
+
+def test_sensitivity_is_one_at_a_single_actuators_rhp_zero(models):
+    single = fc.design_servo(fc.combine(models), dt=DT, inputs=["mode1"], **DESIGN)
+    c = fc.design_checks(single)
+    assert c["stable"]
+    assert c["rhp_zeros_z"].size == 1
+    # the sampled zero sits near exp(z dt) of the continuous one, z = C_W/|C_Wdot| roughly
+    z_cont = fc.control_facts(models[0])["rhp_zero_values"]
+    assert c["rhp_zeros_s"][0].real == pytest.approx(z_cont[0].real, rel=1e-2)
+    # interpolation: S = 1/(1 + L) and L(z) = 0 at a zero of the plant, for any controller
+    assert c["S_at_rhp_zeros"][0] == pytest.approx(1.0, abs=1e-6)
+
+
+def test_the_campaigns_servo_passes_the_design_checks():
+    """The default config's design on the default campaign's reduced models (DNS-identified,
+    committed in tests/data): stable, disk margins >= 6 dB and 45 deg at every plant input,
+    ||S||inf <= 2, and no RHP zero common to the three modes (mode 1 alone has one at 0.41)."""
+    cfg = load_campaign()["control"]
+    models = rom.combine([rom.load_model(DATA / f"mode{k}_reduced.nc") for k in (1, 2, 3)])
+    servo = fc.design_servo(
+        models, dt=cfg["sample_time"], w_max=cfg["w_max"], w_ddot_max=cfg["w_ddot_max"],
+        cl_scale=cfg["cl_step"], integral_time=cfg["integral_time"],
+        noise_ratio=cfg["noise_ratio"],
+    )  # fmt: skip
+    c = fc.design_checks(servo)
+    assert c["rhp_zeros_z"].size == 0  # the 1 x 3 plant keeps rank 1 at each mode's zero
+    assert c["stable"]
+    assert c["disk_gain_margin_db_min"] >= 6.0
+    assert c["disk_phase_margin_deg_min"] >= 45.0
+    assert c["S_peak"] <= 2.0
+
+
+def test_the_controller_file_runs_the_designed_loop(models, servo, tmp_path):
+    path = save_discrete(fc.to_discrete(servo), tmp_path / "servo.nc")
+    ctrl = load_discrete(path)
+    assert isinstance(ctrl, DiscreteLTI) and ctrl.dt == DT
+    assert ctrl.inputs == ["r", "C_L_prev"] and ctrl.outputs[0] == "W_ddot_mode1"
+    r = np.where(np.arange(300) >= 20, 0.0032, 0.0)
+    cl_ref, u_ref = fc.simulate_loop(servo, r)
+    # the same loop by hand: the plant sampled exactly, the controller from its file
+    P = servo.plant
+    A, B, C = (np.asarray(M) for M in (P.A, P.B, P.C))
+    x, y_prev = np.zeros(A.shape[0]), 0.0
+    cl, u = np.empty(r.size), np.empty((3, r.size))
+    for k, rk in enumerate(r):
+        cl[k] = (C @ x).item()
+        u[:, k] = ctrl.step([rk, y_prev])
+        x, y_prev = A @ x + B @ u[:, k], cl[k]
+    np.testing.assert_allclose(cl, cl_ref, atol=1e-12 * np.abs(cl_ref).max(), rtol=1e-9)
+    np.testing.assert_allclose(u, u_ref, atol=1e-9 * np.abs(u_ref).max(), rtol=1e-9)
+    back = fc.servo_from(ctrl, fc.combine(models))  # what the summary rule rebuilds
+    np.testing.assert_allclose(fc.simulate_loop(back, r)[0], cl_ref, rtol=1e-9, atol=1e-15)
+
+
+def test_commanded_input_integrates_held_accelerations_exactly():
+    m = maneuver_from_dict({"kind": "commanded", "sample_time": 0.1})
+    assert isinstance(m, Commanded)
+    t = np.linspace(-0.05, 0.35, 81)
+    np.testing.assert_array_equal(m(t)[0], 0.0)  # no command yet: at rest
+    for u in (2.0, -1.0, 0.5):
+        m.command(u)
+    W, Wd, Wdd = m(t)
+
+    # reference: the piecewise polynomials of W_ddot = 2, -1, 0.5 on [0, .1), [.1, .2), [.2, .3]
+    def exact(tt):
+        if tt < 0:
+            return 0.0, 0.0, 0.0
+        W = Wd = 0.0
+        for k, u in enumerate((2.0, -1.0, 0.5)):
+            s = min(max(tt - 0.1 * k, 0.0), 0.1 if k < 2 else np.inf)
+            W, Wd = W + Wd * s + 0.5 * u * s * s, Wd + u * s
+        return W, Wd, [2.0, -1.0, 0.5][min(int(tt / 0.1 + 1e-12), 2)]
+
+    ref = np.array([exact(tt) for tt in t]).T
+    np.testing.assert_allclose(W, ref[0], atol=1e-15)
+    np.testing.assert_allclose(Wd, ref[1], atol=1e-15)
+    inner = np.abs(np.mod(t + 1e-9, 0.1)) > 1e-6  # W_ddot jumps at the sample times
+    np.testing.assert_array_equal(Wdd[inner & (t >= 0)], ref[2][inner & (t >= 0)])
+    again = Commanded(0.1)
+    again.restore(m.commands)
+    np.testing.assert_array_equal(again(t)[0], W)  # a checkpoint's replay: the same floats
+    with pytest.raises(ValueError, match="sample_time"):
+        maneuver_from_dict({"kind": "commanded"})
+    with pytest.raises(ValueError, match="unknown key"):
+        maneuver_from_dict({"kind": "commanded", "sample_time": 0.1, "w": 1})
