@@ -159,3 +159,31 @@ def test_numba_blend_matches_numpy_blend_of_deflected_pitched_plate(order):
     s.apply_body_numpy(q_np, 0.4)
     assert np.abs(q_nb - q_np).max() <= 1e-12 * np.abs(q_np).max()  # measured 0 and 1e-18
     assert np.abs(q_nb - s.q).max() > 1e-3  # the blend did act
+
+
+def test_sponge_source_is_the_pull_toward_a_moved_target(grid):
+    """rhs_stage's sponge term -sigma (q - q_target) with q_target = q_inf + change: the rhs
+    with the source added equals the numpy oracle's with the moved target, in every RK mode."""
+    gas = Gas(reynolds=100.0, mach=0.2)
+    q = _smooth_state(grid, gas)
+    sx, sy = sponge_field(grid, 3.0, 2.0)
+    sig = sponge_2d(sx, sy)
+    rng = np.random.default_rng(3)
+    src = rng.standard_normal((2, grid.nx)) * 1e-2
+    got = _numba_rhs(q, grid, gas, sx, sy)
+    K.sponge_source(got, got, sx, sy, src, 0.0, 0.0, K.RHS_ONLY)
+    ref = rhs_numpy(q, grid, gas, sig, gas.free_stream())
+    ref[2:, 2:-2, 2:-2] += sig[None, 2:-2, 2:-2] * src[:, 2:-2, None]
+    for m in range(4):
+        assert np.abs(got[m] - ref[m]).max() <= 1e-12 * np.abs(ref[m]).max()
+    # the RK modes add c_stage s to the stage and c_acc s to the accumulator (c_acc s last)
+    s = sig[None, 2:-2, 2:-2] * src[:, 2:-2, None]
+    for mode, c_stage, c_acc in ((K.RK_FIRST, 0.5, 1 / 6), (K.RK_MIDDLE, 0.5, 1 / 3),
+                                 (K.RK_LAST, 0.0, 1 / 6)):  # fmt: skip
+        out, acc = np.zeros_like(q), np.zeros_like(q)
+        K.sponge_source(out, acc, sx, sy, src, c_stage, c_acc, mode)
+        want_out = c_acc * s if mode == K.RK_LAST else c_stage * s
+        np.testing.assert_allclose(out[2:, 2:-2, 2:-2], want_out, rtol=1e-15, atol=0)
+        want_acc = 0.0 if mode == K.RK_LAST else c_acc * s
+        np.testing.assert_allclose(acc[2:, 2:-2, 2:-2], want_acc + 0 * s, rtol=1e-15, atol=0)
+        assert not out[:2].any() and not acc[:2].any()  # density and x momentum untouched

@@ -246,3 +246,39 @@ def test_cylinder_re100_m02():
     assert st == pytest.approx(0.165, rel=0.03)
     assert cd.mean() == pytest.approx(1.365, rel=0.05)
     assert amp == pytest.approx(0.331, rel=0.10)
+
+
+@pytest.mark.physics
+def test_gust_reaches_the_plate_position_as_prescribed():
+    """The sponge-imposed 1 - cos gust (control.gust of the default config) on the default grid
+    without a body: at the plate's leading edge its transverse velocity follows the frozen
+    gust v_g(0, t). Reference: the exact inviscid solution (a v(x - U t) wave is
+    divergence-free). Tolerances: peak 10 % (viscous decay over the ~15 c travelled at Re 100,
+    nu k^2 t ~ 0.04 for the gust's wavenumber, plus the imposition in the sponge's ramp), rms
+    difference 5 % of the amplitude, timing 0.2 c/U. Measured: 0.94, 2.5 %, 0.03."""
+    from conftest import load_campaign
+
+    from flexwing import cases
+    from flexwing.dns.bdim import NoBody
+    from flexwing.dns.case import validate_case
+    from flexwing.dns.setup import build_solver
+
+    cfg = load_campaign()
+    g = cfg["control"]["gust"]
+    case = validate_case(cases.gust_open_case(cfg, "0.2"))
+    s = build_solver(case, with_inputs=False)
+    s.body = NoBody()
+    i0, j0 = int(np.argmin(np.abs(s.grid.x))), int(np.argmin(np.abs(s.grid.y)))
+    t_end = g["x_start"] * -1 + g["length"] + 2.0
+    ts, v = [], []
+    while s.t < t_end:
+        s.step(min(s.stable_dt(), t_end - s.t))
+        if s.step_count % 10 == 0:
+            ts.append(s.t)
+            v.append(s.q[2, i0, j0] / s.q[0, i0, j0])
+    ts, v = np.array(ts), np.array(v)
+    frozen = np.array([s.gust.v(s.grid.x[i0], t) for t in ts])
+    amp = g["amplitude"]
+    assert v.max() == pytest.approx(amp, rel=0.10)
+    assert np.sqrt(np.mean((v - frozen) ** 2)) < 0.05 * abs(amp)
+    assert abs(ts[v.argmax()] - ts[frozen.argmax()]) < 0.2

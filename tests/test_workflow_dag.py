@@ -88,8 +88,11 @@ def test_mach_sweep_target_plans_pulses_and_models_at_every_mach_number():
 def test_control_target_reduces_every_mode_model():
     counts = job_counts("control")
     check(counts, {"model_reduction": 3, "control": 1, "identify": 3, "bode": 3})
-    # the servo on the three reduced models, a closed-loop DNS per task, one summary
-    check(counts, {"servo": 1, "closed_loop": 2, "control_summary": 1, "baseflow": 1})
+    # the servo on the three reduced models, a closed-loop DNS per task (two tracking, one
+    # gust) and the gust with the loop open, one summary
+    check(
+        counts, {"servo": 1, "closed_loop": 3, "gust_open": 1, "control_summary": 1, "baseflow": 1}
+    )
     assert "rom_summary" not in counts
 
 

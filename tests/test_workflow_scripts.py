@@ -205,13 +205,13 @@ def test_multisine_check_and_bode_scripts_read_a_multisine_run(tmp_path):
         assert np.all(np.abs(b["magnitude_rel_error"].values) < 1e-4)
 
 
-def _loop_run(servo, task_ref, dt_out=0.01):
+def _loop_run(servo, task_ref, dt_out=0.01, d=None):
     """A closed-loop run file as the DNS writes it, its lift that of the model's own loop
     (synthetic: the summary must then find DNS and model equal)."""
     from flexwing import control as fc
 
     every = int(round(servo.dt / dt_out))
-    cl, u = fc.simulate_loop(servo, task_ref)
+    cl, u = fc.simulate_loop(servo, task_ref, d)
     n = task_ref.size
     t = np.arange((n - 1) * every + 1) * dt_out
     rep = lambda a: np.repeat(a, every, axis=-1)[..., : t.size]  # noqa: E731
@@ -259,10 +259,16 @@ def test_servo_and_control_summary_scripts(tmp_path):
         "tracking_step": np.where(k >= 20, c["cl_step"], 0.0),
         "tracking_multisine": c["cl_step"] * np.sin(0.5 * 0.05 * k),
     }
+    # the gust: its open-loop lift d (a 1 - cos bump) as the output disturbance
+    d = np.where((k > 100) & (k < 220), 0.5 * 0.03 * (1 - np.cos(2 * np.pi * (k - 100) / 120)), 0)
+    refs["gust"] = np.zeros(k.size)
     for task, ref in refs.items():
         path = tmp_path / f"{task}.nc"
-        _loop_run(servo, ref).to_netcdf(path)
+        _loop_run(servo, ref, d=d if task == "gust" else None).to_netcdf(path)
         runs.append(str(path))
+    gust_open = _loop_run(servo, np.zeros(k.size))
+    gust_open["cl"] = ("time", np.repeat(d, 5)[: gust_open.sizes["time"]])
+    gust_open.to_netcdf(tmp_path / "gust_open.nc")
     summ = SimpleNamespace(
         table=str(tmp_path / "control_summary.csv"),
         png=str(tmp_path / "cl.png"),
@@ -270,13 +276,19 @@ def test_servo_and_control_summary_scripts(tmp_path):
     )
     script("control_summary").main(
         mock(tmp_path, output=summ, params={"control": c, "dpi": 50},
-             controller=[out.controller], checks=[out.checks], runs=runs, models=models)
+             controller=[out.controller], checks=[out.checks], runs=runs, models=models,
+             gust_open=[str(tmp_path / "gust_open.nc")])
     )  # fmt: skip
     table = pd.read_csv(summ.table)
-    assert list(table["task"]) == ["tracking_step", "tracking_multisine"]
+    assert list(table["task"]) == ["tracking_step", "tracking_multisine", "gust"]
     required = {"task", "controller", "dns_vs_rom_nrmse_cl", "steady_error", "peak_reduction",
                 "rms_reduction"}  # fmt: skip
     assert required <= set(table.columns)
     assert (table["dns_vs_rom_nrmse_cl"] < 1e-9).all()  # the run is the model's own loop
-    assert table.loc[0, "steady_error"] < 0.02 and np.isnan(table.loc[1, "steady_error"])
+    assert table.loc[0, "steady_error"] < 0.02
+    gust = table.loc[2]
+    # DNS and model loops are the same here, so their reductions agree, and the loop removes
+    # much of a disturbance that lasts ~6 c/U (within its bandwidth)
+    assert gust["peak_reduction"] == pytest.approx(gust["peak_reduction_rom"], abs=1e-9)
+    assert gust["peak_reduction"] > 0.5 and gust["rms_reduction"] > 0.5
     assert Path(summ.png).stat().st_size > 10_000

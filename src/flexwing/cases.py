@@ -250,7 +250,7 @@ def maneuver_case(config: Mapping, mach: str | float, name: str) -> dict:
 
 # ---- closed-loop control (target `control`)
 
-CONTROL_TASKS = ("tracking_step", "tracking_multisine")
+CONTROL_TASKS = ("tracking_step", "tracking_multisine", "gust")
 
 
 def control_inputs(config: Mapping) -> list[str]:
@@ -274,7 +274,14 @@ def control_reference(config: Mapping, task: str) -> dict:
             "phases": list(low_peak_phases(om)),
             "ramp_periods": 0.25,
         }
+    if task == "gust":  # regulation: hold the base flow's lift against the gust
+        return {"kind": "still"}
     raise ConfigError("control", f"unknown closed-loop task {task!r} (one of {CONTROL_TASKS})")
+
+
+def _gust(config: Mapping) -> dict:
+    g = config["control"]["gust"]
+    return {k: float(g[k]) for k in ("amplitude", "length", "x_start")}
 
 
 def closed_loop_case(config: Mapping, mach: str | float, task: str) -> dict:
@@ -284,8 +291,22 @@ def closed_loop_case(config: Mapping, mach: str | float, task: str) -> dict:
         k: {"kind": "commanded", "sample_time": float(c["sample_time"])}
         for k in control_inputs(config)
     }
-    case = _forced(config, mach_value(config, mach), inputs, c["t_end"], c["dt_output"])
+    t_end = c["gust"]["t_end"] if task == "gust" else c["t_end"]
+    case = _forced(config, mach_value(config, mach), inputs, t_end, c["dt_output"])
     case["feedback"] = {"reference": control_reference(config, task)}
+    if task == "gust":
+        case["gust"] = _gust(config)
+    return case
+
+
+def gust_open_case(config: Mapping, mach: str | float) -> dict:
+    """The gust task with the loop open: the plate held undeformed (mode 1 at rest)."""
+    c = config["control"]
+    case = _forced(
+        config, mach_value(config, mach), {"mode1": {"kind": "still"}}, c["gust"]["t_end"],
+        c["dt_output"],
+    )  # fmt: skip
+    case["gust"] = _gust(config)
     return case
 
 

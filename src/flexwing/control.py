@@ -276,7 +276,9 @@ def _delayed_plant(plant: control.StateSpace) -> control.StateSpace:
 
 
 def closed_loop(servo: Servo) -> control.StateSpace:
-    """Discrete closed loop from r to [C_L (at the sample), W_ddot_<label>...].
+    """Discrete closed loop from [r, d] to [C_L (at the sample), W_ddot_<label>...]; d is a
+    lift disturbance added at the plant output (a gust's open-loop lift: superposition), seen
+    by the controller one sample later like the rest of the lift.
 
     The controller's copies of W and W_dot (it integrates its own commands) equal the plant's
     when both start from rest, so they are merged with the plant's: the closed loop's states
@@ -301,24 +303,30 @@ def closed_loop(servo: Servo) -> control.StateSpace:
     U = Ck @ T + Dk[:, 1:] @ Y  # u = U x + Dk_r r
     A = np.vstack([np.hstack([Ap, np.zeros((nP, len(own)))]) + Bp @ U,
                    Ak[own] @ T + Bk[own, 1:] @ Y])  # fmt: skip
-    B = np.vstack([Bp @ Dk[:, :1], Bk[own, :1]])
+    Bd = np.zeros((A.shape[0], 1))
+    Bd[nP - 1, 0] = 1.0  # the delayed-lift state: z[k+1] = C_L[k] + d[k]
+    B = np.hstack([np.vstack([Bp @ Dk[:, :1], Bk[own, :1]]), Bd])
     C = np.vstack([np.hstack([H, np.zeros((1, len(own)))]), U])
-    D = np.vstack([[[0.0]], Dk[:, :1]])
-    return control.StateSpace(A, B, C, D, servo.dt,
-                              inputs=["r"], outputs=["C_L"] + list(K.output_labels))  # fmt: skip
+    D = np.zeros((C.shape[0], 2))
+    D[0, 1] = 1.0
+    D[1:, :1] = Dk[:, :1]
+    outputs = ["C_L"] + list(K.output_labels)
+    return control.StateSpace(A, B, C, D, servo.dt, inputs=["r", "d"], outputs=outputs)
 
 
-def simulate_loop(servo: Servo, r: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def simulate_loop(servo: Servo, r: np.ndarray, d: np.ndarray | None = None):
     """(C_L, W_ddot) at the samples k = 0..len(r)-1 of the closed loop on the sampled model,
-    from rest; W_ddot has shape (n_inputs, len(r))."""
+    from rest, with the reference r and the output lift disturbance d (default 0); W_ddot has
+    shape (n_inputs, len(r))."""
     cl = closed_loop(servo)
     r = np.asarray(r, float)
+    v = np.vstack([r, np.zeros_like(r) if d is None else np.asarray(d, float)])
     A, B, C, D = (np.asarray(M, float) for M in (cl.A, cl.B, cl.C, cl.D))
     x = np.zeros(A.shape[0])
     out = np.empty((C.shape[0], r.size))
-    for k, rk in enumerate(r):
-        out[:, k] = C @ x + D[:, 0] * rk
-        x = A @ x + B[:, 0] * rk
+    for k in range(r.size):
+        out[:, k] = C @ x + D @ v[:, k]
+        x = A @ x + B @ v[:, k]
     return out[0], out[1:]
 
 
@@ -438,27 +446,30 @@ def servo_from(ctrl: DiscreteLTI, model: PulseModel | Rom) -> Servo:
                  design=design)  # fmt: skip
 
 
-def loop_comparison(run: xr.Dataset, servo: Servo) -> xr.Dataset:
+def loop_comparison(run: xr.Dataset, servo: Servo, open_loop: xr.Dataset | None = None):
     """A closed-loop DNS run beside the same loop on the sampled model, at the samples.
 
     From the run: the reference, the lift and the commanded W_ddot (held over each sample) and
     W of each controlled input at the sample times; the model's loop is driven by the same
-    reference samples (`simulate_loop`). Variables ``r``, ``cl_dns``, ``cl_rom`` (sample) and
-    ``w_ddot_dns``, ``w_ddot_rom``, ``W_dns``, ``W_rom`` (input, sample)."""
+    reference samples (`simulate_loop`) and, given the same disturbance with the loop open
+    (`open_loop`, a run file), by its lift as the output disturbance. Variables ``r``,
+    ``cl_dns``, ``cl_rom`` (and ``cl_open``) (sample) and ``w_ddot_dns``, ``w_ddot_rom``,
+    ``W_dns``, ``W_rom`` (input, sample)."""
     t = np.asarray(run["time"].values, float)
     every = int(round(servo.dt / float(t[1] - t[0])))
     n = int(run.sizes["sample"]) if "sample" in run.dims else (t.size - 1) // every + 1
     idx = np.arange(n) * every
     idx = idx[idx < t.size]
     r = np.asarray(run["cl_reference"].values, float)[idx]
-    cl_rom, u_rom = simulate_loop(servo, r)
+    d = None if open_loop is None else np.asarray(open_loop["cl"].values, float)[idx]
+    cl_rom, u_rom = simulate_loop(servo, r, d)
     W_rom = np.zeros_like(u_rom)
     Wd = np.zeros(u_rom.shape[0])
     for k in range(1, u_rom.shape[1]):  # the exact double integrator of the held commands
         W_rom[:, k] = W_rom[:, k - 1] + servo.dt * Wd + 0.5 * servo.dt**2 * u_rom[:, k - 1]
         Wd = Wd + servo.dt * u_rom[:, k - 1]
     sel = run.sel(input=servo.inputs)
-    return xr.Dataset(
+    out = xr.Dataset(
         {
             "r": ("sample", r, {"units": "1", "long_name": "lift reference"}),
             "cl_dns": ("sample", np.asarray(run["cl"].values, float)[idx],
@@ -476,25 +487,40 @@ def loop_comparison(run: xr.Dataset, servo: Servo) -> xr.Dataset:
         },
         coords={"sample_time": ("sample", t[idx], {"units": "c/U"}), "input": servo.inputs},
     )  # fmt: skip
+    if d is not None:
+        out["cl_open"] = ("sample", d, {"units": "1", "long_name": "lift coefficient, open loop"})
+    return out
 
 
 def loop_metrics(cmp: xr.Dataset, *, settle_fraction: float = 0.2) -> dict:
     """Numbers of one closed-loop comparison: the DNS lift against the model loop's and the
     reference (relative L2 over the record, as `rom.relative_l2_error`), the commands' too,
     the steady tracking error (mean over the last ``settle_fraction`` of the record, as a
-    fraction of the final reference) and the largest deflection."""
+    fraction of the final reference), the largest deflection and, with an open-loop run
+    (``cl_open``), the fractions of its peak and rms lift the loop removes (DNS and model)."""
     r, cd, cr = (np.asarray(cmp[v].values, float) for v in ("r", "cl_dns", "cl_rom"))
     ud, ur = np.asarray(cmp["w_ddot_dns"].values), np.asarray(cmp["w_ddot_rom"].values)
     tail = slice(int((1.0 - settle_fraction) * r.size), None)
-    return {
+    tracking = bool(np.any(r != 0.0))
+    out = {
         "dns_vs_rom_nrmse_cl": relative_l2_error(cr, cd),
         "dns_vs_rom_nrmse_u": float(np.linalg.norm(ud - ur) / np.linalg.norm(ur)),
-        "tracking_nrmse_dns": relative_l2_error(r, cd),
-        "tracking_nrmse_rom": relative_l2_error(r, cr),
-        "steady_error": float(abs(np.mean(cd[tail]) - r[-1]) / abs(r[-1])) if r[-1] else np.nan,
+        "tracking_nrmse_dns": relative_l2_error(r, cd) if tracking else np.nan,
+        "tracking_nrmse_rom": relative_l2_error(r, cr) if tracking else np.nan,
+        "steady_error": (
+            float(abs(np.mean(cd[tail]) - r[-1]) / abs(r[-1])) if r[-1] != 0.0 else np.nan
+        ),
         "W_abs_max": float(np.max(np.abs(np.asarray(cmp["W_dns"].values)))),
         "w_ddot_abs_max": float(np.max(np.abs(ud))),
+        "peak_reduction": np.nan,
+        "rms_reduction": np.nan,
     }
+    if "cl_open" in cmp:
+        op = np.asarray(cmp["cl_open"].values, float)
+        for tag, c in (("", cd), ("_rom", cr)):
+            out["peak_reduction" + tag] = float(1.0 - np.max(np.abs(c)) / np.max(np.abs(op)))
+            out["rms_reduction" + tag] = float(1.0 - np.sqrt(np.mean(c**2) / np.mean(op**2)))
+    return out
 
 
 def sensitivity(servo: Servo, omega) -> np.ndarray:

@@ -504,6 +504,8 @@ def closed_loop_figure(comparisons: Mapping[str, xr.Dataset], sensitivity: Mappi
             c = comparisons[task]
             t = c["sample_time"].values
             ax = axes[0, j]
+            if "cl_open" in c:
+                ax.plot(t, c["cl_open"].values, color="0.55", lw=1.2, label="open loop (DNS)")
             ax.plot(t, c["r"].values, "k--", lw=1.0, label="reference")
             ax.plot(t, c["cl_rom"].values, color="C0", lw=1.2, label="model loop")
             ax.plot(t, c["cl_dns"].values, color="C3", lw=1.0, label="DNS loop")

@@ -94,6 +94,8 @@ def dns_case(kind):
             return cases.grid_baseflow_case(config, wildcards.grid)
         if kind == "grid_pulse":
             return cases.grid_pulse_case(config, wildcards.grid)
+        if kind == "gust_open":
+            return cases.gust_open_case(config, wildcards.mach)
         if kind == "closed_loop":
             return cases.closed_loop_case(config, wildcards.mach, wildcards.task)
         if kind == "steady":

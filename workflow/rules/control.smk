@@ -76,6 +76,19 @@ use rule pulse as closed_loop with:
         checkpoint=f"{CKPT}/M{{mach}}/closed_loop/{{task}}.npz",
 
 
+use rule pulse as gust_open with:
+    output:
+        f"{DNS}/gust_open.nc",
+    log:
+        f"{LOGS}/dns/M{{mach}}/gust_open.log",
+    benchmark:
+        f"{BENCH}/dns/M{{mach}}/gust_open.tsv"
+    params:
+        runner="forced",
+        case=dns_case("gust_open"),
+        checkpoint=f"{CKPT}/M{{mach}}/gust_open.npz",
+
+
 rule control_summary:
     input:
         controller=expand("results/control/M{mach}/servo.nc", mach=MACHS),
@@ -83,6 +96,7 @@ rule control_summary:
         runs=expand(
             f"{DNS}/closed_loop/{{task}}.nc", mach=MACHS, task=cases.CONTROL_TASKS
         ),
+        gust_open=expand(f"{DNS}/gust_open.nc", mach=MACHS),
         models=expand(
             "results/control/M{mach}/{input}_reduced.nc",
             mach=MACHS,

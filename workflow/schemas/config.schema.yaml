@@ -356,6 +356,19 @@ properties:
         minItems: 1
         uniqueItems: true
         default: [0.25, 0.5, 0.75]
+      gust:
+        description: >
+          the gust-rejection task: a vertical 1 - cos gust of amplitude w_g/U and length (chords),
+          its front starting at x_start (in the upstream sponge, which imposes it), run to t_end
+          with the loop open and closed (flexwing.dns.boundaries.Gust)
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          amplitude: {type: number, minimum: -0.05, maximum: 0.05, default: 0.02}
+          length: {$ref: "#/$defs/positive", default: 6.0}
+          x_start: {type: number, default: -12.0}
+          t_end: {$ref: "#/$defs/positive", default: 26.0}
       tracking_max: {$ref: "#/$defs/positive", default: 0.02, description: "acceptance: steady tracking error (fraction of the step)"}
       nrmse_max: {$ref: "#/$defs/positive", default: 0.10, description: "acceptance: NRMSE of tracking and of DNS against the model's closed loop"}
 

@@ -24,23 +24,27 @@ def main(snakemake):
             servo = control.servo_from(load_discrete(ctrl_path), models)
             checks = yaml.safe_load(open(checks_path))
             sens[f"LQG servo, {'+'.join(servo.inputs)}"] = (w, control.sensitivity(servo, w))
+        with xr.open_dataset(snakemake.input.gust_open[0]) as ds:
+            gust_open = ds.load()
         for path in snakemake.input.runs:
             with xr.open_dataset(path) as ds:
                 run = ds.load()
             task = str(path).rsplit("/", 1)[-1].removesuffix(".nc")
-            cmp = control.loop_comparison(run, servo)
+            cmp = control.loop_comparison(run, servo, gust_open if task == "gust" else None)
             cmps[task] = cmp
             m = control.loop_metrics(cmp)
             row = {"task": task, "controller": "lqg_servo", "mach": float(run.attrs["mach"]),
-                   "inputs": "+".join(servo.inputs), **m,
-                   "peak_reduction": np.nan, "rms_reduction": np.nan}  # fmt: skip
-            if task == "tracking_step":
-                row["pass"] = bool(m["steady_error"] < c["tracking_max"]
-                                   and m["dns_vs_rom_nrmse_cl"] <= c["nrmse_max"])  # fmt: skip
-            else:
+                   "inputs": "+".join(servo.inputs), **m}  # fmt: skip
+            if task != "tracking_step":  # a steady error is the step's number only
                 row["steady_error"] = np.nan
-                row["pass"] = bool(m["tracking_nrmse_dns"] <= c["nrmse_max"]
-                                   and m["dns_vs_rom_nrmse_cl"] <= c["nrmse_max"])  # fmt: skip
+            close = m["dns_vs_rom_nrmse_cl"] <= c["nrmse_max"]
+            if task == "tracking_step":
+                row["pass"] = bool(m["steady_error"] < c["tracking_max"] and close)
+            elif task == "gust":  # at least half the open-loop disturbance removed
+                row["pass"] = bool(m["peak_reduction"] >= 0.5 and m["rms_reduction"] >= 0.5
+                                   and close)  # fmt: skip
+            else:
+                row["pass"] = bool(m["tracking_nrmse_dns"] <= c["nrmse_max"] and close)
             rows.append(row)
         for k in ("disk_gain_margin_db_min", "disk_phase_margin_deg_min", "S_peak"):
             for row in rows:

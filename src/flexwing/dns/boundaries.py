@@ -1,4 +1,5 @@
-"""Far field: a sponge layer that relaxes the state toward the free stream.
+"""Far field: a sponge layer that relaxes the state toward the free stream (or toward the free
+stream carrying a gust, `Gust`).
 
 sigma(x, y) = max(sigma_x(x), sigma_y(y)), sigma_d = strength * ((s - s0) / width)^3 for a point
 that lies a distance s - s0 > 0 inside a layer of given `width` at the domain edge.  The cubic
@@ -9,6 +10,8 @@ acoustic test (tests/test_dns_physics.py).
 """
 
 from __future__ import annotations
+
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -28,3 +31,36 @@ def sponge_field(grid, width: float, strength: float) -> tuple[np.ndarray, np.nd
 
 def sponge_2d(sigx: np.ndarray, sigy: np.ndarray) -> np.ndarray:
     return np.maximum(sigx[:, None], sigy[None, :])
+
+
+@dataclass(frozen=True)
+class Gust:
+    """A vertical 1 - cos gust frozen in the free stream, imposed through the sponge's target.
+
+    v_g(x, t) = (amplitude / 2) (1 - cos(2 pi xi / length)) for 0 <= xi <= length, else 0, with
+    xi = x_start + U t - x the distance behind the gust's front, which starts at x_start (inside
+    the upstream sponge) and moves with the free stream U = 1. The sponge relaxes the state
+    toward free stream plus gust (rho v_g in the y momentum, rho v_g^2 / 2 in the energy), so
+    the gust enters the sponge-free interior as a transverse-velocity wave convected by the
+    flow; a v that depends on x alone is divergence-free, an exact inviscid solution.
+    """
+
+    amplitude: float
+    length: float
+    x_start: float
+
+    def __post_init__(self):
+        if not (np.isfinite(self.amplitude) and self.length > 0 and np.isfinite(self.x_start)):
+            raise ValueError("gust: amplitude finite, length > 0, x_start finite")
+
+    def v(self, x, t: float) -> np.ndarray:
+        xi = self.x_start + float(t) - np.asarray(x, dtype=float)
+        inside = (xi >= 0.0) & (xi <= self.length)
+        return np.where(
+            inside, 0.5 * self.amplitude * (1.0 - np.cos(2.0 * np.pi * xi / self.length)), 0.0
+        )
+
+    def target_change(self, x, t: float, rho_inf: float) -> np.ndarray:
+        """(2, nx): the sponge target's change in y momentum and energy at time t."""
+        vg = self.v(x, t)
+        return np.stack([rho_inf * vg, 0.5 * rho_inf * vg * vg])

@@ -191,6 +191,18 @@ CASE_SCHEMA = {
             },
             "default": {},
         },
+        # a vertical 1 - cos gust carried by the sponge's target (`boundaries.Gust`); no
+        # default, absent from still-air cases (their keys do not change)
+        "gust": {
+            "type": "object",
+            "additionalProperties": False,
+            "required": ["amplitude", "length", "x_start"],
+            "properties": {
+                "amplitude": {"type": "number", "minimum": -0.2, "maximum": 0.2},
+                "length": _POS,
+                "x_start": _NUM,
+            },
+        },
         # closed loop (`run.run_forced` with a controller): the lift reference, a maneuver
         # whose W is C_L; no default, absent from open-loop cases (their keys do not change)
         "feedback": {

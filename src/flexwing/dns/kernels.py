@@ -169,6 +169,29 @@ def _viscous_terms(prim, dy, i, j, a, b, d, e, ja, jb, jd, je,
 
 
 @njit(parallel=True, **_OPTS)
+def sponge_source(out, acc, sigx, sigy, src, c_stage, c_acc, mode):
+    """Add the sponge's pull toward a moved target, sigma (q_target - q_inf) with the change
+    src (2, nx) in rows 2 (y momentum) and 3 (energy), to a stage written by rhs_stage in the
+    same `mode` (RHS_ONLY: out += s; RK_FIRST/RK_MIDDLE: out += c_stage s, acc += c_acc s;
+    RK_LAST: out += c_acc s), at nodes 2..n-3 where sigma > 0."""
+    nx, ny = out.shape[1], out.shape[2]
+    for i in prange(2, nx - 2):
+        for j in range(2, ny - 2):
+            sg = sigx[i] if sigx[i] > sigy[j] else sigy[j]
+            if sg == 0.0:
+                continue
+            for m in range(2, 4):
+                s = sg * src[m - 2, i]
+                if mode == RHS_ONLY:
+                    out[m, i, j] += s
+                elif mode == RK_LAST:
+                    out[m, i, j] += c_acc * s
+                else:
+                    out[m, i, j] += c_stage * s
+                    acc[m, i, j] += c_acc * s
+
+
+@njit(parallel=True, **_OPTS)
 def rhs_stage(q, prim, dy, out, q0, acc, ix, iy, sx, sy, sigx, sigy, qinf, mu, kappa,
               c_stage, c_acc, mode, tau=None):  # fmt: skip
     """The right-hand side r = dq/dt of the stage state q, fused with its RK4 update.

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from ..maneuvers import maneuver_from_dict
 from .bdim import PlateBody
+from .boundaries import Gust
 from .gas import Gas
 from .grid import plate_grid
 from .solver import Solver
@@ -52,6 +53,7 @@ def build_solver(case: dict, *, with_inputs: bool = True, q=None, t: float = 0.0
         fourier=tm["fourier"],
         viscous=tm.get("viscous", "explicit"),
         step_independent=n.get("step_independent", False),
+        gust=Gust(**case["gust"]) if "gust" in case else None,
         q=q,
         t=t,
     )

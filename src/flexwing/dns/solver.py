@@ -35,7 +35,7 @@ from .bdim import (
     mu0_kernel,
     mu1_kernel,
 )
-from .boundaries import sponge_field
+from .boundaries import Gust, sponge_field
 from .forces import (
     CV_BOXES,
     body_forces,
@@ -111,6 +111,7 @@ class Solver:
         fourier: float = 0.4,
         viscous: str = "explicit",
         step_independent: bool = False,
+        gust: Gust | None = None,
         q: np.ndarray | None = None,
         t: float = 0.0,
     ):
@@ -127,6 +128,7 @@ class Solver:
         self._rv = None  # the viscous rate of the last stability scan
         self.sigx, self.sigy = sponge_field(grid, sponge_width, sponge_strength)
         self.q_inf = gas.free_stream()
+        self.gust = gust  # the sponge's target carries it (`boundaries.Gust`); None: still air
         shape = (4, grid.nx, grid.ny)
         if q is None:
             q = np.empty(shape)
@@ -326,8 +328,9 @@ class Solver:
             tau[i0:i1, j0:j1] = dt
         return dt, tau
 
-    def _stage(self, q_in, out, dt_stage, dt_acc, mode, tau, mu, kappa) -> None:
-        """Right-hand side of q_in fused with its RK4 update into out (kernels.rhs_stage)."""
+    def _stage(self, q_in, out, dt_stage, dt_acc, mode, tau, mu, kappa, t_stage) -> None:
+        """Right-hand side of q_in at time t_stage fused with its RK4 update into out
+        (kernels.rhs_stage; with a gust, the sponge's pull toward it, kernels.sponge_source)."""
         g, gas = self.grid, self.gas
         K.primitives(q_in, self._prim, gas.gamma - 1.0, gas.R)
         K.y_derivatives(self._prim, self._dy, g.iy)
@@ -335,6 +338,9 @@ class Solver:
             q_in, self._prim, self._dy, out, self.q, self._acc, g.ix, g.iy, g.sx, g.sy,
             self.sigx, self.sigy, self.q_inf, mu, kappa, dt_stage, dt_acc, mode, tau,
         )  # fmt: skip
+        if self.gust is not None:
+            src = self.gust.target_change(g.x, t_stage, float(self.q_inf[0]))
+            K.sponge_source(out, self._acc, self.sigx, self.sigy, src, dt_stage, dt_acc, mode)
 
     def step(self, dt: float, tau: np.ndarray | None = None) -> None:
         """Advance by dt (classic RK4, BDIM blend after each stage, filter, blend; with RKL2 the
@@ -365,8 +371,23 @@ class Solver:
             K.filter_x(q, b, sigma)
             K.filter_y(b, q, sigma)
         self.apply_body(q, t + dt, full, dt)
+        if self.gust is not None:
+            self._gust_edges(t + dt)
         self.t = t + dt
         self.step_count += 1
+
+    def _gust_edges(self, t: float) -> None:
+        """The two held layers of every side at free stream plus gust at time t (the kernels
+        hold them over the next step): edges held at still air would block the gust's
+        transverse velocity like walls (measured: half the amplitude reached the plate)."""
+        d = self.gust.target_change(self.grid.x, t, float(self.q_inf[0]))
+        q = self.q
+        for m in (2, 3):
+            row = self.q_inf[m] + d[m - 2]
+            for j in (0, 1, -2, -1):
+                q[m, :, j] = row
+            for i in (0, 1, -2, -1):
+                q[m, i, :] = row[i]
 
     def _rk4(self, dt: float, t: float, tau, mu: float, kappa: float):
         """The four RK4 stages from q at time t into q, each blended at its time (viscosity mu
@@ -377,13 +398,13 @@ class Solver:
         # without Python work in between, so that OpenMP's worker threads never fall asleep
         half, full = self._geometry(t + 0.5 * dt), self._geometry(t + dt)
         h = 1.0 if tau is not None else dt  # the RK4 fractions scale tau, or dt
-        self._stage(q, b, 0.5 * h, h / 6.0, K.RK_FIRST, tau, mu, kappa)
+        self._stage(q, b, 0.5 * h, h / 6.0, K.RK_FIRST, tau, mu, kappa, t)
         self.apply_body(b, t + 0.5 * dt, half, 0.5 * dt)
-        self._stage(b, c, 0.5 * h, h / 3.0, K.RK_MIDDLE, tau, mu, kappa)
+        self._stage(b, c, 0.5 * h, h / 3.0, K.RK_MIDDLE, tau, mu, kappa, t + 0.5 * dt)
         self.apply_body(c, t + 0.5 * dt, half, 0.5 * dt)
-        self._stage(c, b, h, h / 3.0, K.RK_MIDDLE, tau, mu, kappa)
+        self._stage(c, b, h, h / 3.0, K.RK_MIDDLE, tau, mu, kappa, t + 0.5 * dt)
         self.apply_body(b, t + dt, full, dt)
-        self._stage(b, q, 0.0, h / 6.0, K.RK_LAST, tau, mu, kappa)
+        self._stage(b, q, 0.0, h / 6.0, K.RK_LAST, tau, mu, kappa, t + dt)
         return full
 
     def rkl_stage_count(self, tau: float) -> int:
