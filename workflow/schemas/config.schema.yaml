@@ -365,7 +365,7 @@ properties:
         additionalProperties: false
         default: {}
         properties:
-          amplitude: {type: number, minimum: -0.05, maximum: 0.05, default: 0.02}
+          amplitude: {type: number, minimum: -0.05, maximum: 0.05, default: 0.01}
           length: {$ref: "#/$defs/positive", default: 6.0}
           x_start: {type: number, default: -12.0}
           t_end: {$ref: "#/$defs/positive", default: 26.0}
