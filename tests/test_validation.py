@@ -375,3 +375,48 @@ def test_mach_sweep_table_compares_the_fast_lift_with_piston_theory():
         )
     assert np.all(table[table["input"] == "mode2"]["piston_peak"] == 0.0)
     assert np.all(table["C_W"] == 2.0)
+
+
+def _mach_fixture(piston_power=1.0, cw_law=lambda M: 2.0 / np.sqrt(1 - M * M)):
+    """Pulse comparisons and their sweep table at M = 0.1, 0.2, 0.3: mode 1 with a piston
+    lift -0.18 M^-piston_power at the sample of peak W_dot; mode 2 whose fast lift peaks an
+    acoustic time 0.75 M after it; slow parts that converge as M^2; C_W(M) by cw_law."""
+    import pandas as pd
+
+    t = np.unique(np.concatenate([np.arange(0, 0.6, 0.001), np.arange(0.6, 5.0 + 1e-9, 0.01)]))
+    comps, rows = [], []
+    for M in (0.1, 0.2, 0.3):
+        for label in ("mode1", "mode2"):
+            slow = cw_law(M) * 0.0017 * (1 - np.exp(-t)) * (1 + M * M * np.sin(t))
+            if label == "mode1":
+                fast = -0.18 * M**-piston_power * np.exp(-(((t - 0.055) / 0.004) ** 2))
+            else:
+                fast = 0.01 / M * np.exp(-(((t - 0.055 - 0.75 * M) / 0.01) ** 2))
+            cl = fast + slow
+            coords = {"time": t, "input": [label]}
+            comps.append(xr.Dataset({"cl_dns": ("time", cl)}, coords=coords, attrs={"mach": M}))
+            i = int(np.argmin(np.abs(t - 0.055)))
+            rows.append({"mach": M, "input": label, "cl_at_peak_wdot": cl[i],
+                         "piston_peak": -0.2 / M if label == "mode1" else 0.0,
+                         "t_peak_wdot": t[i], "C_W": cw_law(M)})  # fmt: skip
+    return comps, pd.DataFrame.from_records(rows)
+
+
+def test_mach_checks_pass_on_the_laws_they_test_and_fail_off_them():
+    """Known answers: piston lift as 1/M, a fast response at the acoustic time, slow parts and
+    C_W converging as M^2 (Prandtl-Glauert): every check passes, C2/C0 = 0.5 to the fit's
+    O(M^4); a lift as M^-1.5 fails the exponent check and a linear C_W trend the limit check."""
+    good = validation.mach_checks(*_mach_fixture())
+    assert good["pass"].all(), good
+    val = good.set_index(["check", "input"])["value"]
+    assert val["piston_exponent", "mode1"] == pytest.approx(1.0, abs=1e-3)
+    assert val["acoustic_delay", "mode2"] < 0.02  # the sampling of the peak (1e-3 / 0.075)
+    pg = [1 / np.sqrt(1 - M * M) for M in (0.1, 0.2, 0.3)]  # the exact ratio: M^4 terms too
+    assert val["quasi_steady", "mode1"] == pytest.approx((pg[1] - pg[0]) / (pg[2] - pg[1]))
+    assert val["quasi_steady_C0", "mode1"] == pytest.approx(2.0, rel=2e-3)
+    assert val["quasi_steady_C2_over_C0", "mode1"] == pytest.approx(0.5, abs=0.05)
+    bad = validation.mach_checks(*_mach_fixture(1.5, lambda M: 2.0 - M)).set_index(
+        ["check", "input"]
+    )
+    assert not bad.loc[("piston_exponent", "mode1"), "pass"]
+    assert not bad.loc[("quasi_steady", "mode1"), "pass"]

@@ -47,6 +47,9 @@ __all__ = [
     "grid_convergence_table",
     "least_squares_law",
     "mixed_order_extrapolation",
+    "mach_sweep_table",
+    "mach_checks",
+    "MACH_TOLERANCES",
 ]
 
 
@@ -426,6 +429,80 @@ def mach_sweep_table(
         )
     table = pd.DataFrame.from_records(rows)
     return table.sort_values(["input", "mach"]).reset_index(drop=True)
+
+
+MACH_TOLERANCES = {
+    # |p - 1| of |C_L at peak W_dot| ~ M^-p: the wave the ramp sends is c dt_ramp long, fewer
+    # cells at higher M on a fixed grid (2.2-6.7 of dx_min over M = 0.3-0.1 on the default grid)
+    "piston_exponent": 0.25,
+    # spread of (t_peak - t_peak_wdot) / M: an acoustic crossing time at the sound speed 1/M
+    "acoustic_delay_spread": 0.05,
+    # slow transient (t >= 1): difference of successive Mach numbers, lower pair / upper pair
+    "slow_transient_ratio": 1.0,
+    # C_W(M): successive differences, lower pair / upper pair; an M^2 law gives 0.6, a linear
+    # trend 1.0 (Prandtl-Glauert-like: <= 0.8)
+    "quasi_steady_ratio": 0.8,
+}
+
+
+def mach_checks(comparisons: Sequence[xr.Dataset], table, t_slow: float = 1.0):
+    """The Mach sweep's checks (issue 22), one row each: ``check``, ``input``, ``value``,
+    ``reference``, ``tolerance``, ``pass``. ``comparisons`` are the sweep's pulse
+    :func:`lift_comparison` datasets, ``table`` its :func:`mach_sweep_table`.
+
+    - piston_exponent (inputs with a piston lift): p of |C_L at peak W_dot| ~ M^-p, against 1;
+    - acoustic_delay (inputs without one): the spread of (t_peak - t_peak_wdot) / M, the fast
+      lift's arrival in units of the acoustic time c/a = M c/U, against 0;
+    - slow_transient: the difference of the lift for t >= t_slow between successive Mach
+      numbers (relative L2), the lowest pair over the highest, below 1 as the slow response
+      converges toward M -> 0;
+    - quasi_steady: C_W's successive differences, lowest pair over highest (a finite M -> 0
+      limit approached as M^2, Prandtl-Glauert-like, gives 0.6), and the fitted
+      C_W = C0 + C2 M^2 in ``C0`` and ``C2_over_C0`` (Prandtl-Glauert: 0.5).
+    """
+    import pandas as pd
+
+    tol = MACH_TOLERANCES
+    rows = []
+    by = {}
+    for comp in comparisons:
+        by.setdefault(str(comp["input"].values[0]), {})[float(comp.attrs["mach"])] = comp
+    for label, runs in sorted(by.items()):
+        machs = np.array(sorted(runs))
+        if machs.size < 3:
+            continue
+        tab = table[table["input"] == label].set_index("mach").loc[machs]
+        if np.all(tab["piston_peak"].to_numpy() != 0.0):
+            p = -np.polyfit(np.log(machs), np.log(np.abs(tab["cl_at_peak_wdot"].to_numpy())), 1)[0]
+            rows.append(("piston_exponent", label, p, 1.0, tol["piston_exponent"],
+                         abs(p - 1.0) <= tol["piston_exponent"]))  # fmt: skip
+        else:
+            delay = []
+            for M in machs:
+                c = runs[M]
+                t, cl = c["time"].values, c["cl_dns"].values
+                fast = t <= 0.6
+                delay.append((t[fast][np.argmax(np.abs(cl[fast]))] - tab.loc[M, "t_peak_wdot"]) / M)
+            spread = float(np.max(delay) / np.min(delay) - 1.0)
+            rows.append(("acoustic_delay", label, spread, 0.0, tol["acoustic_delay_spread"],
+                         spread <= tol["acoustic_delay_spread"]))  # fmt: skip
+        t_end = min(float(runs[M]["time"].values[-1]) for M in machs)
+        tt = np.linspace(t_slow, t_end, 2000)
+        slow = [np.interp(tt, runs[M]["time"].values, runs[M]["cl_dns"].values) for M in machs]
+        d = [np.linalg.norm(slow[i + 1] - slow[i]) / np.linalg.norm(slow[0]) for i in range(2)]
+        rows.append(("slow_transient", label, d[0] / d[1], 0.0, tol["slow_transient_ratio"],
+                     d[0] / d[1] < tol["slow_transient_ratio"]))  # fmt: skip
+        cw = tab["C_W"].to_numpy()
+        ratio = abs(cw[1] - cw[0]) / abs(cw[2] - cw[1])
+        rows.append(("quasi_steady", label, ratio, 0.6, tol["quasi_steady_ratio"],
+                     ratio <= tol["quasi_steady_ratio"]))  # fmt: skip
+        c2, c0 = np.polyfit(machs**2, cw, 1)
+        rows.append(("quasi_steady_C0", label, c0, np.nan, np.nan, bool(np.isfinite(c0))))
+        rows.append(("quasi_steady_C2_over_C0", label, c2 / c0, 0.5, np.nan, True))
+    cols = ["check", "input", "value", "reference", "tolerance", "pass"]
+    out = pd.DataFrame.from_records(rows, columns=cols)
+    out["pass"] = out["pass"].astype(bool)
+    return out
 
 
 # --------------------------------------------------------------------------------------------

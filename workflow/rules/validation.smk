@@ -218,6 +218,7 @@ rule mach_sweep_table:
         models=expand(f"{ROM}/{{input}}.nc", mach=MACHS, input=INPUTS),
     output:
         table=f"{TAB}/mach_sweep.csv",
+        checks=f"{TAB}/mach_checks.csv",
     log:
         f"{LOGS}/tables/mach_sweep.log",
     conda:
