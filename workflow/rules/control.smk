@@ -103,8 +103,16 @@ rule control_summary:
             input=cases.control_inputs(config),
         ),
     output:
-        table=f"{TAB}/control_summary.csv",
-        png=f"{FIG}/closed_loop.png",
+        table=report(
+            f"{TAB}/control_summary.csv",
+            caption=f"{CAPTION}/control_summary.rst",
+            category="Control",
+        ),
+        png=report(
+            f"{FIG}/closed_loop.png",
+            caption=f"{CAPTION}/closed_loop.rst",
+            category="Control",
+        ),
         pdf=f"{FIG}/closed_loop.pdf",
     log:
         f"{LOGS}/control/control_summary.log",
