@@ -4,9 +4,8 @@ the slow transient and of C_W as M -> 0) with their tolerances and pass flags.""
 
 from _common import logged, save_table
 
-from flexwing.ncio import write_csv_atomic
-
 from flexwing import rom, validation
+from flexwing.ncio import write_csv_atomic
 from flexwing.results import open_all
 
 
