@@ -91,13 +91,18 @@ def multisine_maneuver(config: Mapping) -> dict:
     """Every validation frequency at once: components of amplitude / sqrt(n) (the rms of one
     sine), low-peak phases, the smooth start over ``ramp_periods`` base periods."""
     s = config["sine"]
-    omegas = [float(w) for w in s["omega"]]
+    return _multisine(s["amplitude"], s["omega"], s["ramp_periods"])
+
+
+def _multisine(amplitude: float, omega, ramp_periods) -> dict:
+    """A multisine dict of the rms of one sine of `amplitude` at the frequencies `omega`."""
+    omegas = [float(w) for w in omega]
     return {
         "kind": "multisine",
-        "amplitude": float(s["amplitude"]) / math.sqrt(len(omegas)),
+        "amplitude": float(amplitude) / math.sqrt(len(omegas)),
         "omegas": omegas,
         "phases": list(low_peak_phases(omegas)),
-        "ramp_periods": s["ramp_periods"],
+        "ramp_periods": ramp_periods,
     }
 
 
@@ -266,14 +271,7 @@ def control_reference(config: Mapping, task: str) -> dict:
         return {"kind": "linear_ramp", "w_max": float(c["cl_step"]), "a": 1000.0,
                 "t1": t1, "t2": t1 + 0.01}  # fmt: skip
     if task == "tracking_multisine":
-        om = [float(w) for w in c["multisine_omega"]]
-        return {
-            "kind": "multisine",
-            "amplitude": float(c["cl_step"]) / math.sqrt(len(om)),
-            "omegas": om,
-            "phases": list(low_peak_phases(om)),
-            "ramp_periods": 0.25,
-        }
+        return _multisine(c["cl_step"], c["multisine_omega"], 0.25)
     if task == "gust":  # regulation: hold the base flow's lift against the gust
         return {"kind": "still"}
     raise ConfigError("control", f"unknown closed-loop task {task!r} (one of {CONTROL_TASKS})")
