@@ -18,6 +18,7 @@ import scipy.linalg as sla
 import xarray as xr
 
 from .discrete import DiscreteLTI
+from .maneuvers import Commanded
 from .model import PulseModel
 from .rom import Rom, combine, frequency_response, relative_l2_error
 
@@ -40,15 +41,21 @@ __all__ = [
 ]
 
 
-def transmission_zeros(model: PulseModel) -> np.ndarray:
-    """Finite zeros of H_W (= those of the eq. 5 system W_ddot -> C_L), Rosenbrock pencil."""
-    ss = model.ss
-    A, B, C, D = (np.asarray(M, dtype=float) for M in (ss.A, ss.B, ss.C, ss.D))
+def _pencil_eigenvalues(A, B, C, D) -> np.ndarray:
+    """Generalised eigenvalues of the Rosenbrock pencil [[A, B], [C, D]] - s [[I, 0], [0, 0]]
+    of a single-input, single-output realisation (its finite ones are the zeros)."""
     n = A.shape[0]
     M = np.block([[A, B], [C, D]])
     N = np.zeros_like(M)
     N[:n, :n] = np.eye(n)
-    z = sla.eigvals(M, N)
+    return sla.eigvals(M, N)
+
+
+def transmission_zeros(model: PulseModel) -> np.ndarray:
+    """Finite zeros of H_W (= those of the eq. 5 system W_ddot -> C_L), Rosenbrock pencil."""
+    ss = model.ss
+    A, B, C, D = (np.asarray(M, dtype=float) for M in (ss.A, ss.B, ss.C, ss.D))
+    z = _pencil_eigenvalues(A, B, C, D)
     # the pencil's infinite eigenvalues come out as inf or as huge finite numbers
     big = 1e8 * max(1.0, float(np.max(np.abs(np.linalg.eigvals(A)), initial=0.0)))
     z = z[np.isfinite(z) & (np.abs(z) < big)]
@@ -403,11 +410,7 @@ def transmission_zeros_of(sys: control.StateSpace) -> np.ndarray:
     A, B, C, D = (np.asarray(M, float) for M in (sys.A, sys.B, sys.C, sys.D))
     common = None
     for j in range(B.shape[1]):
-        n = A.shape[0]
-        M = np.block([[A, B[:, j : j + 1]], [C, D[:, j : j + 1]]])
-        N = np.zeros_like(M)
-        N[:n, :n] = np.eye(n)
-        z = sla.eigvals(M, N)
+        z = _pencil_eigenvalues(A, B[:, j : j + 1], C, D[:, j : j + 1])
         z = z[np.isfinite(z) & (np.abs(z) < 1e8)]
         z = z[np.abs(z) > 1.0 + 1e-9]
         if common is None:
@@ -463,11 +466,11 @@ def loop_comparison(run: xr.Dataset, servo: Servo, open_loop: xr.Dataset | None 
     r = np.asarray(run["cl_reference"].values, float)[idx]
     d = None if open_loop is None else np.asarray(open_loop["cl"].values, float)[idx]
     cl_rom, u_rom = simulate_loop(servo, r, d)
-    W_rom = np.zeros_like(u_rom)
-    Wd = np.zeros(u_rom.shape[0])
-    for k in range(1, u_rom.shape[1]):  # the exact double integrator of the held commands
-        W_rom[:, k] = W_rom[:, k - 1] + servo.dt * Wd + 0.5 * servo.dt**2 * u_rom[:, k - 1]
-        Wd = Wd + servo.dt * u_rom[:, k - 1]
+    W_rom = np.empty_like(u_rom)
+    for i, row in enumerate(u_rom):  # the held commands integrated as the DNS integrates them
+        held = Commanded(servo.dt)
+        held.restore(row)
+        W_rom[i] = held(np.arange(row.size) * servo.dt)[0]
     sel = run.sel(input=servo.inputs)
     out = xr.Dataset(
         {
