@@ -1,17 +1,21 @@
 """Projected wall time of the default campaign on another grid, from the measured cost of a step.
 
-For each grid given, the campaign's pulse case (config/config.yaml with the grid and solver
-options) is built, its stable step taken and a block of full steps timed on one thread (the
-campaign runs one-thread DNS jobs side by side). The projection is the campaign's simulated
-time (3 pulses to t_end, the sine runs or one multisine run per mode, the maneuver) times the
-steps per unit time times the seconds per step, over the cores given, plus the base flow and
-the fixed part of the campaign measured on the default grid (numba compilation, ERA, figures).
+For each grid given, two of the campaign's cases (config/config.yaml with the grid and solver
+options) are built and a block of full steps timed on one thread (the campaign runs one-thread
+DNS jobs side by side): the mode-1 pulse after its input has passed (the body at rest: its
+blend geometry is computed once, `Solver._geometry`), and the mode-1 multisine (the body
+moving: the geometry of two body times per step). Each block ends with the forces and the
+momentum balance the run records at its outputs, timed apart and counted per output. The
+projection is the campaign's simulated time (3 pulses to t_end at the rest cost, the sine runs
+or one multisine run per mode and the maneuver at the moving cost) times the steps per unit
+time times the seconds per step, over the cores given, plus the base flow and the fixed part of
+the campaign measured on the default grid (numba compilation, ERA, figures).
 
 Usage:
   python benchmarks/grid_cost.py --grid 200,160,0.015 --grid 200,160,0.004,align \
       [--rkl2] [--step-independent] [--cores 2] [--fixed-s 110] [--baseflow-s 47]
-Last line per grid: RESULT grid=... dt=... ms_per_step=... campaign_min_single=...
-campaign_min_multisine=...
+Last line per grid: RESULT grid=... dt=... ms_per_step=... ms_per_step_moving=...
+campaign_min_single=... campaign_min_multisine=...
 """
 
 from __future__ import annotations
@@ -48,24 +52,35 @@ def simulated_time(config) -> dict[str, float]:
     }
 
 
-def step_cost(config, steps: int) -> tuple[float, float]:
-    """(dt, seconds per step) of the campaign's mode-1 pulse case after its input has passed."""
-    case = validate_case(cases.pulse_case(config, config["mach"][0], "mode1"))
-    s = build_solver(case)
+def step_cost(case: dict, t_start: float, steps: int) -> tuple[float, float, float]:
+    """(dt, seconds per step, seconds per output) of `case` from time t_start: the best of 3
+    blocks of `steps` steps, and the forces and momentum balance recorded at an output."""
+    s = build_solver(validate_case(case))
     s.apply_body(s.q, 0.0)
-    s.t = 1.0  # past the pulse: the step is the grid's, not the input's
+    s.t = t_start
     dt = s.stable_dt()
     s.step(dt)
     s.forces()  # compile / warm up
+    s.momentum_balance()
     best = math.inf
     for _ in range(3):
         t0 = time.perf_counter()
         for _ in range(steps):
             dt = s.stable_dt()
             s.step(dt)
-            s.forces()
         best = min(best, (time.perf_counter() - t0) / steps)
-    return dt, best
+    t0 = time.perf_counter()
+    for _ in range(5):
+        s.forces()
+        s.momentum_balance()
+    return dt, best, (time.perf_counter() - t0) / 5
+
+
+def outputs(config) -> dict[str, float]:
+    """Outputs per unit time of the pulse runs and of the others (their dt_output)."""
+    p = config["pulse"]
+    fine = p["t_fine"] / p["dt_output_fine"] + (p["t_end"] - p["t_fine"]) / p["dt_output"]
+    return {"pulse": fine / p["t_end"], "other": 1.0 / config["sine"]["dt_output"]}
 
 
 def main(argv=None):
@@ -97,16 +112,22 @@ def main(argv=None):
             ROOT / "workflow" / "schemas" / "config.schema.yaml",
             ROOT / "config" / "studies",
         )
-        dt, sec = step_cost(config, args.steps)
-        t = simulated_time(config)
-        per_unit = sec / dt
-        common = (t["pulse"] + t["maneuver"]) * per_unit
-        single = (common + t["single"] * per_unit) / args.cores
-        multi = (common + t["multisine"] * per_unit) / args.cores
+        mach = config["mach"][0]
+        dt, sec, out_s = step_cost(cases.pulse_case(config, mach, "mode1"), 1.0, args.steps)
+        moving = cases.multisine_case(config, mach, "mode1")
+        dt_m, sec_m, _ = step_cost(moving, 5.0, args.steps)
+        t, n_out = simulated_time(config), outputs(config)
+        rest = sec / dt + n_out["pulse"] * out_s  # seconds per unit time, body at rest
+        move = sec_m / dt_m + n_out["other"] * out_s  # and moving
+        common = t["pulse"] * rest + t["maneuver"] * move
+        single = (common + t["single"] * move) / args.cores
+        multi = (common + t["multisine"] * move) / args.cores
         extra = args.fixed_s + args.baseflow_s
         print(
             f"RESULT grid={spec} dt={dt:.3e} ms_per_step={1e3 * sec:.2f} "
-            f"s_per_unit_time={per_unit:.2f} campaign_min_single={(single + extra) / 60:.1f} "
+            f"ms_per_step_moving={1e3 * sec_m:.2f} ms_per_output={1e3 * out_s:.2f} "
+            f"s_per_unit_time={rest:.2f} s_per_unit_time_moving={move:.2f} "
+            f"campaign_min_single={(single + extra) / 60:.1f} "
             f"campaign_min_multisine={(multi + extra) / 60:.1f}"
         )
 

@@ -62,3 +62,46 @@ def test_blend_of_a_linear_shear_reproduces_the_smoothed_profile(order):
         assert err < 1e-12
     else:
         assert err > 0.1 * S * body.eps  # the zeroth-order error, O(eps)
+
+
+class _NoCache(dict):
+    """A geometry cache that keeps nothing: every body time computes its weights."""
+
+    def __setitem__(self, key, value):
+        pass
+
+
+@pytest.mark.parametrize("viscous", ["explicit", "rkl2"])
+def test_cached_blend_geometry_gives_the_same_steps(viscous):
+    """Reference: the same steps with every blend geometry computed afresh. A ramp that ends
+    mid-run (W and W_dot then constant to the bit: the cache's hits) and a sine (no hits)
+    must give the same state to the bit; the rest phase must hit the cache."""
+    from flexwing.maneuvers import maneuver_from_dict
+
+    grid = plate_grid(extent=10.0, nx=48, ny=40, dx_min=0.03)
+    runs = {}
+    for cached in (True, False):
+        inputs = {
+            "mode1": maneuver_from_dict(
+                {"kind": "linear_ramp", "w_max": 0.01, "a": 100.0, "t1": 0.08, "t2": 0.1}
+            ),
+            "mode2": maneuver_from_dict({"kind": "sinusoid", "amplitude": 0.005, "omega": 3.0}),
+        }
+        for still in (True, False):
+            body = PlateBody(
+                thickness=0.02, eps=2 * grid.dx_min, order=1,
+                inputs={"mode1": inputs["mode1"]} if still else inputs,
+            )  # fmt: skip
+            s = Solver(grid, Gas(reynolds=100.0, mach=0.2), body, sponge_width=2.0,
+                       sponge_strength=5.0, viscous=viscous, step_independent=True)  # fmt: skip
+            if not cached:
+                s._geo_cache = _NoCache()
+            s.apply_body(s.q, 0.0)
+            for _ in range(200):
+                s.step(min(s.stable_dt(), 0.005))
+            assert s.t > 0.5  # past the ramp: W and W_dot constant to the bit from t ~ 0.4
+            runs[cached, still] = s.q.copy()
+            if cached and still:
+                assert s._geometry(s.t) is s._geometry(s.t + 1.0)  # at rest: one geometry
+    for still in (True, False):
+        np.testing.assert_array_equal(runs[True, still], runs[False, still])

@@ -147,6 +147,7 @@ class Solver:
         self._tau = None  # local time steps (`local_time_steps`), allocated on first use
         self._start = None  # the step's start state (step-independent blend), on first use
         self._rkl = None  # RKL2 buffers (three rotating stage states and L(Y0)), on first use
+        self._geo_cache = {}  # blend geometry of the last two body states (`_geometry`)
         self._nu_coeff = max(4.0 / 3.0, gas.gamma / gas.prandtl) * gas.mu
         # the time scale of the step-independent blend and filter: the grid's explicit stable
         # step in the free stream at the reference cfl and fourier (a property of the grid and
@@ -190,9 +191,17 @@ class Solver:
             return None
         g, body = self.grid, self.body
         geo = body.params(body.kinematics(t))
+        key = geo.tobytes()
+        hit = self._geo_cache.get(key)
+        if hit is not None:  # the body state of a recent time (a body at rest): the same
+            return hit  # weights, bit for bit
         # the blend changes only the nodes with d < eps: a box of 1.5 half-widths holds them
         box = box_indices(g.x, g.y, geo, 1.5 * body.eps)
-        return box, blend_weights(g.x, g.y, *box, geo, body.eps, body.order)
+        entry = box, blend_weights(g.x, g.y, *box, geo, body.eps, body.order)
+        if len(self._geo_cache) >= 2:  # the two body times of a step
+            self._geo_cache.pop(next(iter(self._geo_cache)))
+        self._geo_cache[key] = entry
+        return entry
 
     def apply_body(self, q: np.ndarray, t: float, geometry=None, increment=None) -> None:
         """BDIM blend of the body velocity at time t (numba kernels on the body's index box);
@@ -333,7 +342,8 @@ class Solver:
         (kernels.rhs_stage; with a gust, the sponge's pull toward it, kernels.sponge_source)."""
         g, gas = self.grid, self.gas
         K.primitives(q_in, self._prim, gas.gamma - 1.0, gas.R)
-        K.y_derivatives(self._prim, self._dy, g.iy)
+        if mu is not None:  # the inviscid specialisation reads no y-derivatives
+            K.y_derivatives(self._prim, self._dy, g.iy)
         K.rhs_stage(
             q_in, self._prim, self._dy, out, self.q, self._acc, g.ix, g.iy, g.sx, g.sy,
             self.sigx, self.sigy, self.q_inf, mu, kappa, dt_stage, dt_acc, mode, tau,
@@ -358,9 +368,8 @@ class Solver:
         if self.viscous == "rkl2" and tau is None:
             s = self.rkl_stage_count(0.5 * dt)
             self._rkl2(0.5 * dt, s)
-            self._rk4(dt, t, None, None, None)  # the inviscid specialisation of rhs_stage
+            full = self._rk4(dt, t, None, None, None)  # the inviscid specialisation of rhs_stage
             self._rkl2(0.5 * dt, s)
-            full = self._geometry(t + dt)
         else:
             full = self._rk4(dt, t, tau, self.gas.mu, self.gas.kappa)
         q, b = self.q, self._b
