@@ -51,11 +51,14 @@ def test_default_config_is_the_laptop_campaign(default):
 def test_every_shipped_config_and_study_validates_and_builds_valid_cases():
     """config.yaml, the paper overlay and every study of config/studies build valid DNS cases;
     the user's config/ holds only what a user edits."""
-    shipped = ["config.yaml", "converged.yaml", "mach_sweep.yaml", "paper.yaml", "paper_pulse.yaml"]
+    shipped = [
+        "config.yaml", "converged.yaml", "fine_campaign.yaml", "mach_sweep.yaml", "paper.yaml",
+        "paper_pulse.yaml",
+    ]  # fmt: skip
     assert sorted(p.name for p in (ROOT / "config").glob("*.yaml")) == shipped
     studies = sorted(p.stem for p in STUDIES.glob("*.yaml"))
     assert {"default", "fine", "thickness", "consistent", "lean_t2", "lean_t09"} <= set(studies)
-    overlays = ["paper.yaml", "converged.yaml", "mach_sweep.yaml", "paper_pulse.yaml"]
+    overlays = [n for n in shipped if n != "config.yaml"]
     for extra in [[]] + [[f"config/{name}"] for name in overlays]:
         config = load(*extra)
         assert sorted(config["studies"]) == studies
@@ -115,6 +118,20 @@ def test_converged_profile_runs_the_lean_s2_grid_with_rkl2_and_the_step_independ
         assert case["time"]["viscous"] == "rkl2", job
         assert case["numerics"]["step_independent"] is True, job
     assert len(conv["sine"]["omega"]) >= 2 and conv["modes"] == [1, 2, 3]
+
+
+def test_fine_campaign_is_the_default_campaign_on_a_finer_grid(default):
+    """config/fine_campaign.yaml: the default campaign's nodes and runs with dx_min 0.004, edges
+    aligned, RKL2 and one multisine per mode (the measured row of docs/validation.md)."""
+    fine = load("config/fine_campaign.yaml")
+    assert job_counts(fine)["multisine"] == 3 and job_counts(fine).get("sine", 0) == 0
+    for job, case in cases.all_cases(fine).items():
+        assert case["grid"] == {**default["grid"], "dx_min": 0.004, "align_edges": True}, job
+        assert case["time"]["viscous"] == "rkl2", job
+        assert not case["numerics"].get("step_independent", False), job
+    assert {k: fine[k] for k in ("modes", "mach", "pulse")} == {
+        k: default[k] for k in ("modes", "mach", "pulse")
+    }
 
 
 def test_sweep_fans_out(default):

@@ -96,6 +96,12 @@ def test_control_target_reduces_every_mode_model():
     assert "rom_summary" not in counts
 
 
+def test_physics_tests_target_is_one_job_outside_all():
+    """`snakemake physics_tests`: the physics-marked checks as one job, not part of `all`."""
+    assert job_counts("physics_tests") == {"physics_tests": 1}
+    assert "physics_tests" not in job_counts()
+
+
 def test_grid_convergence_target():
     counts = job_counts("grid_convergence")
     check(counts, {"grid_baseflow": 3, "grid_pulse": 3, "grid_convergence": 1})

@@ -236,3 +236,17 @@ rule mach_sweep:
         expand(f"{FIG}/pulse_vs_mach.{{ext}}", ext=["png", "pdf"])
         if len(MACHS) >= 2
         else [],
+
+
+# The long physics checks of the DNS (pytest marker `physics`, docs/validation.md), as a target:
+# `snakemake --cores 2 physics_tests`. A failing check fails the job; its log keeps the report.
+rule physics_tests:
+    output:
+        f"{TAB}/physics_tests.xml",
+    log:
+        f"{LOGS}/tables/physics_tests.log",
+    conda:
+        "../../envs/flexwing.yaml"
+    threads: 2
+    shell:
+        "python -m pytest -m physics -p no:cacheprovider --junitxml={output} tests > {log} 2>&1"
