@@ -180,6 +180,35 @@ def pitch_truth(a=-0.5, lab="pitch"):
     return _ss(A, B, C, [[-np.pi / 4 * a]], lab, 4)
 
 
+def plunge_truth(lab="plunge"):
+    """Theodorsen plunge, h up: C_L = -(pi/2) h_ddot - 2 pi C(k) h_dot (c = 1, time c/U)."""
+    Ac, Bc, Cc, Dc = theodorsen_c()
+    A = np.zeros((6, 6))
+    A[:4, :4], A[:4, 5:6], A[4, 5] = Ac, Bc, 1.0
+    C = np.hstack([-2 * np.pi * Cc, [[0.0, -2 * np.pi * Dc]]])
+    states = [f"x{i}_{lab}" for i in range(4)] + [f"W_{lab}", f"W_dot_{lab}"]
+    return control.StateSpace(
+        A,
+        np.eye(6)[:, 5:],
+        C,
+        [[-np.pi / 2]],
+        inputs=[f"W_ddot_{lab}"],
+        outputs=["C_L"],
+        states=states,
+    )
+
+
+def pulse_data(truth, label, grid, pulse, noise=0.0, seed=0):
+    """Lift of the true LTI system under the paper's pulse, optional noise (fraction of the
+    post-pulse peak lift)."""
+    ds = response_dataset(truth, grid, {label: pulse}, mach=0.2, reynolds=100.0)
+    if noise:
+        scale = np.abs(ds.cl.values[grid > 0.05]).max()
+        rng = np.random.default_rng(seed)
+        ds["cl"] = ds.cl + rng.normal(0.0, noise * scale, grid.size)
+    return ds
+
+
 def compressible_truth(C_W=6.0, mach=0.2, k=1, lab="mode1"):
     """C_L/W = C_W C(s) + Dp tau s^2/(tau s + 1): piston lift Dp = -8/(k pi M) per W_dot that
     relaxes over tau = M/(1+M), then Theodorsen-lagged quasi-steady lift: a RHP zero."""
@@ -203,3 +232,15 @@ def paper_pulse():
     from flexwing.maneuvers import LinearRamp
 
     return LinearRamp(w_max=0.0017453, a=1000.0, t1=0.01, t2=0.011)  # paper's, started from rest
+
+
+@pytest.fixture(scope="session")
+def theodorsen_models(pulse_grid, paper_pulse):
+    """Pitch (about the quarter chord) and plunge models identified from the pulse responses of
+    Theodorsen's own lift (Brunton & Rowley's 4-state C(k), within 0.1 % of the exact one)."""
+    from flexwing.sysid import identify_pulse
+
+    return {
+        "pitch": identify_pulse(pulse_data(pitch_truth(), "pitch", pulse_grid, paper_pulse)),
+        "plunge": identify_pulse(pulse_data(plunge_truth(), "plunge", pulse_grid, paper_pulse)),
+    }

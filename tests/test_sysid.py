@@ -4,7 +4,14 @@ import control
 import numpy as np
 import pytest
 import scipy.linalg as sla
-from conftest import compressible_truth, pitch_truth, response_dataset, theodorsen_c
+from conftest import (
+    compressible_truth,
+    pitch_truth,
+    plunge_truth,
+    pulse_data,
+    response_dataset,
+    theodorsen_c,
+)
 
 from flexwing import rom
 from flexwing.maneuvers import LinearRamp, RampHold, Sinusoid
@@ -30,35 +37,6 @@ def ramp_hold_error(model, truth, label):
     m = RampHold(w_max=0.01, a=11.0, t1=1.0, t2=3.0, t3=4.0, t4=6.0)
     t = np.arange(0.0, 40.0, 0.01)
     return rom.relative_l2_error(rom.simulate(truth, t, {label: m}), rom.simulate(model, t, m))
-
-
-def pulse_data(truth, label, grid, pulse, noise=0.0, seed=0):
-    """Lift of the true LTI system under the paper's pulse, optional noise (fraction of the
-    post-pulse peak lift)."""
-    ds = response_dataset(truth, grid, {label: pulse}, mach=MACH, reynolds=100.0)
-    if noise:
-        scale = np.abs(ds.cl.values[grid > 0.05]).max()
-        rng = np.random.default_rng(seed)
-        ds["cl"] = ds.cl + rng.normal(0.0, noise * scale, grid.size)
-    return ds
-
-
-def plunge_truth(lab="plunge"):
-    """Theodorsen plunge, h up: C_L = -(pi/2) h_ddot - 2 pi C(k) h_dot (c = 1, time c/U)."""
-    Ac, Bc, Cc, Dc = theodorsen_c()
-    A = np.zeros((6, 6))
-    A[:4, :4], A[:4, 5:6], A[4, 5] = Ac, Bc, 1.0
-    C = np.hstack([-2 * np.pi * Cc, [[0.0, -2 * np.pi * Dc]]])
-    states = [f"x{i}_{lab}" for i in range(4)] + [f"W_{lab}", f"W_dot_{lab}"]
-    return control.StateSpace(
-        A,
-        np.eye(6)[:, 5:],
-        C,
-        [[-np.pi / 2]],
-        inputs=[f"W_ddot_{lab}"],
-        outputs=["C_L"],
-        states=states,
-    )
 
 
 def _with_fast_part(fast, C_W, lab):

@@ -420,3 +420,38 @@ def test_mach_checks_pass_on_the_laws_they_test_and_fail_off_them():
     )
     assert not bad.loc[("piston_exponent", "mode1"), "pass"]
     assert not bad.loc[("quasi_steady", "mode1"), "pass"]
+
+
+def test_theodorsens_function_at_known_values():
+    """C(k) against tabulated values (Theodorsen 1935; Bisplinghoff, Ashley & Halfman, table
+    5-1: k = 0.1 gives 0.8319 - 0.1723 i, k = 0.5 gives 0.5979 - 0.1507 i) and its limits."""
+    from flexwing.theory import theodorsen
+
+    C = theodorsen([1e-4, 0.1, 0.5, 1e3])
+    assert abs(C[0] - 1) < 2e-3 and abs(C[3] - 0.5) < 1e-3
+    assert abs(C[1] - (0.8319 - 0.1723j)) < 2e-4
+    assert abs(C[2] - (0.5979 - 0.1507j)) < 2e-4
+
+
+def test_rigid_checks_pass_on_theodorsens_lift_and_fail_without_its_lag(theodorsen_models):
+    """Reference: Theodorsen's lift itself passes every check with errors at the 4-state fit's
+    level; the same quasi-steady coefficients without the circulatory lag (C(k) = C(0)) fail
+    the Theodorsen magnitude check, and for pitch the phase check too (plunge's phase is
+    dominated by its added mass: without the lag it is 4.6 deg off at omega = 1)."""
+    checks = validation.rigid_checks(theodorsen_models).set_index(["check", "input"])
+    assert checks["pass"].all(), checks
+    assert checks.loc[("incidence_equivalence", "plunge/pitch"), "value"] == pytest.approx(1, 1e-3)
+    for label in ("plunge", "pitch"):
+        assert checks.loc[("theodorsen_magnitude", label), "value"] < 0.01
+        assert checks.loc[("theodorsen_phase_deg", label), "value"] < 0.5
+    no_lag = {}
+    for label, m in theodorsen_models.items():
+        no_lag[label] = PulseModel(
+            A=np.zeros((0, 0)), B=np.zeros((0, 1)), C=np.zeros((1, 0)), C_W=m.C_W,
+            C_Wdot=m.C_Wdot, C_Wddot=m.C_Wddot, hsv=np.zeros(0), order=0,
+            order_reason="test", diagnostics={}, input=label,
+        )  # fmt: skip
+    bad = validation.rigid_checks(no_lag).set_index(["check", "input"])
+    assert not bad.loc[("theodorsen_magnitude", "plunge"), "pass"]
+    assert not bad.loc[("theodorsen_magnitude", "pitch"), "pass"]
+    assert not bad.loc[("theodorsen_phase_deg", "pitch"), "pass"]

@@ -102,6 +102,12 @@ def test_physics_tests_target_is_one_job_outside_all():
     assert "physics_tests" not in job_counts()
 
 
+def test_rigid_inputs_add_their_checks_to_all():
+    counts = job_counts("--config", "rigid=[plunge,pitch]")
+    check(counts, {"pulse": 5, "identify": 5, "rigid_checks": 1})
+    assert "rigid_checks" not in job_counts()
+
+
 def test_grid_convergence_target():
     counts = job_counts("grid_convergence")
     check(counts, {"grid_baseflow": 3, "grid_pulse": 3, "grid_convergence": 1})

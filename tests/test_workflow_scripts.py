@@ -292,3 +292,17 @@ def test_servo_and_control_summary_scripts(tmp_path):
     assert gust["peak_reduction"] == pytest.approx(gust["peak_reduction_rom"], abs=1e-9)
     assert gust["peak_reduction"] > 0.5 and gust["rms_reduction"] > 0.5
     assert Path(summ.png).stat().st_size > 10_000
+
+
+def test_rigid_checks_script_tables_every_mach(tmp_path, theodorsen_models):
+    """Theodorsen's own pitch and plunge models at M = 0.2, saved and read back: one table
+    with the Mach number, every check passing (the library's reference case)."""
+    paths = []
+    for label, m in theodorsen_models.items():
+        paths.append(str(tmp_path / f"{label}.nc"))
+        rom.save_model(m, paths[-1])
+    out = Files(table=str(tmp_path / "rigid.csv"))
+    script("rigid_checks").main(mock(tmp_path, output=out, params={"pitch_axis": 0.25},
+                                     models=paths))  # fmt: skip
+    table = pd.read_csv(tmp_path / "rigid.csv")
+    assert set(table["mach"]) == {0.2} and table["pass"].all() and len(table) == 6

@@ -9,9 +9,11 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
+
 from .labels import mode_number
 
-__all__ = ["piston_theory_D_wdot"]
+__all__ = ["piston_theory_D_wdot", "theodorsen", "theodorsen_lift"]
 
 
 def piston_theory_D_wdot(label: str, mach: float) -> float:
@@ -29,3 +31,39 @@ def piston_theory_D_wdot(label: str, mach: float) -> float:
     if label == "plunge":
         return -4.0 / mach
     return math.nan
+
+
+def theodorsen(k) -> np.ndarray:
+    """Theodorsen's function C(k) = H1(k) / (H1(k) + i H0(k)) (Hankel functions of the second
+    kind) at reduced frequencies k = omega b / U > 0 (b the semichord)."""
+    from scipy.special import hankel2
+
+    k = np.asarray(k, dtype=float)
+    if np.any(k <= 0):
+        raise ValueError("Theodorsen's function needs k > 0")
+    h0, h1 = hankel2(0, k), hankel2(1, k)
+    return h1 / (h1 + 1j * h0)
+
+
+def theodorsen_lift(label: str, omega, pitch_axis: float = 0.25) -> np.ndarray:
+    """Inviscid incompressible lift per unit amplitude of a harmonic rigid motion (c = 1, time
+    in c/U, omega = 2 k), Theodorsen 1935 in the form of ../shared/reference/anchors.md:
+
+    plunge (h up):  C_L = -(pi/2) h_ddot - 2 pi C(k) h_dot
+    pitch about x = pitch_axis (a = 2 pitch_axis - 1 semichords from mid-chord):
+                    C_L = (pi/2) alpha_dot - (pi/4) a alpha_ddot
+                          + 2 pi C(k) [alpha + (1/2)(1/2 - a) alpha_dot]
+    """
+    w = np.asarray(omega, dtype=float)
+    s = 1j * w
+    C = theodorsen(w / 2.0)
+    if label == "plunge":
+        return -(math.pi / 2) * s**2 - 2 * math.pi * C * s
+    if label == "pitch":
+        a = 2.0 * pitch_axis - 1.0
+        return (
+            (math.pi / 2) * s
+            - (math.pi / 4) * a * s**2
+            + 2 * math.pi * C * (1.0 + 0.5 * (0.5 - a) * s)
+        )
+    raise ValueError(f"Theodorsen's lift is for 'plunge' or 'pitch', got {label!r}")

@@ -31,7 +31,7 @@ from .labels import mode_number
 from .lti import wrap_degrees
 from .maneuvers import base_frequency, maneuver_from_dict
 from .provenance import provenance_attrs
-from .theory import piston_theory_D_wdot
+from .theory import piston_theory_D_wdot, theodorsen_lift
 
 __all__ = [
     "fit_window",
@@ -49,6 +49,7 @@ __all__ = [
     "mixed_order_extrapolation",
     "mach_sweep_table",
     "mach_checks",
+    "rigid_checks",
     "MACH_TOLERANCES",
 ]
 
@@ -499,6 +500,72 @@ def mach_checks(comparisons: Sequence[xr.Dataset], table, t_slow: float = 1.0):
         c2, c0 = np.polyfit(machs**2, cw, 1)
         rows.append(("quasi_steady_C0", label, c0, np.nan, np.nan, bool(np.isfinite(c0))))
         rows.append(("quasi_steady_C2_over_C0", label, c2 / c0, 0.5, np.nan, True))
+    cols = ["check", "input", "value", "reference", "tolerance", "pass"]
+    out = pd.DataFrame.from_records(rows, columns=cols)
+    out["pass"] = out["pass"].astype(bool)
+    return out
+
+
+RIGID_TOLERANCES = {
+    # |C_W| / |C_Wdot| of plunge: a steady plunge displacement carries no lift (translation)
+    "plunge_translation": 0.02,
+    # plunge C_Wdot / (-pitch C_W): a plunge rate h_dot is the incidence -h_dot / U (Galilean)
+    "incidence_equivalence": 0.03,
+    # the circulatory lag against Theodorsen's, each response over its own quasi-steady lift,
+    # for omega c/U in [0.1, 1] (k 0.05-0.5): largest |ratio - 1| of the magnitudes and largest
+    # phase difference (deg). Loose: Theodorsen is inviscid and incompressible, the DNS at
+    # Re = 100 and M > 0, and the two share the lag's shape, not its value
+    "theodorsen_magnitude": 0.25,
+    "theodorsen_phase_deg": 15.0,
+}
+RIGID_OMEGAS = np.linspace(0.1, 1.0, 19)
+
+
+def _normalised(model, label: str, omega, pitch_axis: float) -> tuple[np.ndarray, np.ndarray]:
+    """(model, Theodorsen) lift over its quasi-steady part: per unit h_dot over C_Wdot for
+    plunge, per unit alpha over C_W for pitch (Theodorsen's: over -2 pi and 2 pi)."""
+    mag, ph = rom.frequency_response(model, omega, wrt="W")
+    H = mag * np.exp(1j * np.deg2rad(ph))
+    T = theodorsen_lift(label, omega, pitch_axis)
+    if label == "plunge":
+        return H / (1j * omega * model.C_Wdot), T / (1j * omega * -2.0 * math.pi)
+    return H / model.C_W, T / (2.0 * math.pi)
+
+
+def rigid_checks(models: Mapping[str, object], pitch_axis: float = 0.25, omega=RIGID_OMEGAS):
+    """Checks of the rigid inputs' models (issue 21): ``check``, ``input``, ``value``,
+    ``reference``, ``tolerance``, ``pass``, one row each, for the models given (plunge and/or
+    pitch, `PulseModel`; pitch about x = pitch_axis chords).
+
+    - plunge_translation: |C_W| / |C_Wdot| of plunge, against 0;
+    - incidence_equivalence (both given): plunge C_Wdot / (-pitch C_W), against 1;
+    - theodorsen_magnitude / theodorsen_phase_deg: the model's lift over its quasi-steady part
+      against Theodorsen's over his (`_normalised`), largest magnitude ratio error and phase
+      difference over ``omega``; the lift slopes themselves differ (viscous, compressible).
+    """
+    import pandas as pd
+
+    tol, rows = RIGID_TOLERANCES, []
+    omega = np.asarray(omega, dtype=float)
+    if "plunge" in models:
+        m = models["plunge"]
+        v = abs(m.C_W) / abs(m.C_Wdot)
+        rows.append(("plunge_translation", "plunge", v, 0.0, tol["plunge_translation"],
+                     v <= tol["plunge_translation"]))  # fmt: skip
+    if "plunge" in models and "pitch" in models:
+        v = models["plunge"].C_Wdot / -models["pitch"].C_W
+        t = tol["incidence_equivalence"]
+        rows.append(("incidence_equivalence", "plunge/pitch", v, 1.0, t, abs(v - 1) <= t))
+    for label in ("plunge", "pitch"):
+        if label not in models:
+            continue
+        N, T = _normalised(models[label], label, omega, pitch_axis)
+        mag = float(np.max(np.abs(np.abs(N) / np.abs(T) - 1.0)))
+        ph = float(np.max(np.abs(wrap_degrees(np.angle(N / T, deg=True)))))
+        rows.append(("theodorsen_magnitude", label, mag, 0.0, tol["theodorsen_magnitude"],
+                     mag <= tol["theodorsen_magnitude"]))  # fmt: skip
+        rows.append(("theodorsen_phase_deg", label, ph, 0.0, tol["theodorsen_phase_deg"],
+                     ph <= tol["theodorsen_phase_deg"]))  # fmt: skip
     cols = ["check", "input", "value", "reference", "tolerance", "pass"]
     out = pd.DataFrame.from_records(rows, columns=cols)
     out["pass"] = out["pass"].astype(bool)

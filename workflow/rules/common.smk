@@ -52,6 +52,7 @@ MANEUVERS = cases.maneuver_names(config)
 FIG_MACH = figure_mach(config)
 FIG_INPUTS = figure_inputs(config)
 DNS_RESOURCES = config["resources"]
+RIGID = [k for k in ("plunge", "pitch") if k in INPUTS]
 
 
 def figure_names():
@@ -71,6 +72,7 @@ def all_targets():
         expand(f"{FIG}/{{fig}}.{{ext}}", fig=figure_names(), ext=["png", "pdf"])
         + [f"{TAB}/rom_summary.csv", f"{TAB}/campaign_cost.csv"]
         + expand(f"{ROM}/combined.nc", mach=MACHS)
+        + ([f"{TAB}/rigid_checks.csv"] if RIGID else [])
     )
 
 

@@ -238,6 +238,22 @@ rule mach_sweep:
         else [],
 
 
+# The rigid inputs' models against Theodorsen and against each other (validation.rigid_checks).
+rule rigid_checks:
+    input:
+        models=expand(f"{ROM}/{{input}}.nc", mach=MACHS, input=RIGID),
+    output:
+        table=f"{TAB}/rigid_checks.csv",
+    log:
+        f"{LOGS}/tables/rigid_checks.log",
+    conda:
+        "../../envs/flexwing.yaml"
+    params:
+        pitch_axis=config["body"]["pitch_axis"],
+    script:
+        "../scripts/rigid_checks.py"
+
+
 # The long physics checks of the DNS (pytest marker `physics`, docs/validation.md), as a target:
 # `snakemake --cores 2 physics_tests`. A failing check fails the job; its log keeps the report.
 rule physics_tests:
