@@ -455,3 +455,21 @@ def test_rigid_checks_pass_on_theodorsens_lift_and_fail_without_its_lag(theodors
     assert not bad.loc[("theodorsen_magnitude", "plunge"), "pass"]
     assert not bad.loc[("theodorsen_magnitude", "pitch"), "pass"]
     assert not bad.loc[("theodorsen_phase_deg", "pitch"), "pass"]
+
+
+def test_gust_plunge_equivalence_of_a_quasi_steady_plate():
+    """Reference: a plate with the quasi-steady lift -2 pi h_dot alone sees the gust's
+    incidence, C_L = 2 pi v_g: the prediction matches that lift (to the integration's
+    round-off) and reports the ratio of a lift 0.8 times as large as 1.25."""
+    plunge = PulseModel(
+        A=np.zeros((0, 0)), B=np.zeros((0, 1)), C=np.zeros((1, 0)), C_W=0.0,
+        C_Wdot=-2 * np.pi, C_Wddot=0.0, hsv=np.zeros(0), order=0, order_reason="test",
+        diagnostics={}, input="plunge",
+    )  # fmt: skip
+    t = np.linspace(0.0, 20.0, 4001)
+    v = np.where((t > 2) & (t < 8), 0.005 * (1 - np.cos(2 * np.pi * (t - 2) / 6)), 0.0)
+    got = validation.gust_plunge_equivalence(t, 2 * np.pi * v, v, plunge)
+    assert got["nrmse"] < 1e-6 and got["peak_ratio"] == pytest.approx(1.0, rel=1e-9)
+    assert got["t_peak_dns"] == pytest.approx(5.0, abs=0.01) == got["t_peak_plunge"]
+    scaled = validation.gust_plunge_equivalence(t, 0.8 * 2 * np.pi * v, v, plunge)
+    assert scaled["peak_ratio"] == pytest.approx(1.25, rel=1e-9)

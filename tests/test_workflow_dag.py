@@ -106,6 +106,9 @@ def test_rigid_inputs_add_their_checks_to_all():
     counts = job_counts("--config", "rigid=[plunge,pitch]")
     check(counts, {"pulse": 5, "identify": 5, "rigid_checks": 1})
     assert "rigid_checks" not in job_counts()
+    counts = job_counts("control", "--config", "rigid=[plunge]")
+    check(counts, {"gust_plunge": 1, "gust_open": 1})
+    assert "gust_plunge" not in job_counts("control")
 
 
 def test_grid_convergence_target():

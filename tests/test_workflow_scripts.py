@@ -306,3 +306,26 @@ def test_rigid_checks_script_tables_every_mach(tmp_path, theodorsen_models):
                                      models=paths))  # fmt: skip
     table = pd.read_csv(tmp_path / "rigid.csv")
     assert set(table["mach"]) == {0.2} and table["pass"].all() and len(table) == 6
+
+
+def test_gust_plunge_script_compares_the_gust_with_the_plunge_model(tmp_path, theodorsen_models):
+    """A gust record that is the plunge model's own response to h_dot = -v_g at mid-chord:
+    the script's prediction matches it."""
+    from flexwing.dns.boundaries import Gust
+    from flexwing.validation import gust_plunge_equivalence
+
+    gust = {"amplitude": 0.01, "length": 6.0, "x_start": -3.0}
+    t = np.linspace(0.0, 15.0, 1501)
+    v = np.array([float(Gust(**gust).v(0.5, ti)) for ti in t])
+    plunge = theodorsen_models["plunge"]
+    cl = gust_plunge_equivalence(t, np.ones_like(t), v, plunge)["cl_plunge"]
+    xr.Dataset({"cl": ("time", cl)}, coords={"time": t}, attrs={"mach": 0.2}).to_netcdf(
+        tmp_path / "gust.nc"
+    )
+    rom.save_model(plunge, tmp_path / "plunge.nc")
+    out = Files(table=str(tmp_path / "gp.csv"))
+    script("gust_plunge").main(mock(tmp_path, output=out, params={"gust": gust},
+                                    gust=str(tmp_path / "gust.nc"),
+                                    plunge=str(tmp_path / "plunge.nc")))  # fmt: skip
+    row = pd.read_csv(tmp_path / "gp.csv").iloc[0]
+    assert row["nrmse"] < 1e-9 and row["peak_ratio"] == pytest.approx(1.0)

@@ -277,7 +277,8 @@ def control_reference(config: Mapping, task: str) -> dict:
     raise ConfigError("control", f"unknown closed-loop task {task!r} (one of {CONTROL_TASKS})")
 
 
-def _gust(config: Mapping) -> dict:
+def gust_spec(config: Mapping) -> dict:
+    """The gust of the control tasks (`dns.boundaries.Gust` arguments)."""
     g = config["control"]["gust"]
     return {k: float(g[k]) for k in ("amplitude", "length", "x_start")}
 
@@ -293,7 +294,7 @@ def closed_loop_case(config: Mapping, mach: str | float, task: str) -> dict:
     case = _forced(config, mach_value(config, mach), inputs, t_end, c["dt_output"])
     case["feedback"] = {"reference": control_reference(config, task)}
     if task == "gust":
-        case["gust"] = _gust(config)
+        case["gust"] = gust_spec(config)
     return case
 
 
@@ -304,7 +305,7 @@ def gust_open_case(config: Mapping, mach: str | float) -> dict:
         config, mach_value(config, mach), {"mode1": {"kind": "still"}}, c["gust"]["t_end"],
         c["dt_output"],
     )  # fmt: skip
-    case["gust"] = _gust(config)
+    case["gust"] = gust_spec(config)
     return case
 
 

@@ -49,6 +49,7 @@ __all__ = [
     "mixed_order_extrapolation",
     "mach_sweep_table",
     "mach_checks",
+    "gust_plunge_equivalence",
     "rigid_checks",
     "MACH_TOLERANCES",
 ]
@@ -570,6 +571,36 @@ def rigid_checks(models: Mapping[str, object], pitch_axis: float = 0.25, omega=R
     out = pd.DataFrame.from_records(rows, columns=cols)
     out["pass"] = out["pass"].astype(bool)
     return out
+
+
+def gust_plunge_equivalence(t, cl_gust, v_gust, plunge) -> dict:
+    """The gust's lift against the plunge-equivalent response (issue 21): a vertical gust v_g
+    seen by the plate is, to first order, a plunge at h_dot = -v_g (the same relative normal
+    velocity), so the plunge model driven by h_dot(t) = -v_g(t) at the plate (``v_gust``,
+    sampled at ``t``) predicts the gust's lift. They differ by the gust's variation over the
+    chord (Kussner against Wagner) and by the plunge's added mass. The model's C_W (the lift of
+    a held displacement: zero where the flow is translation-invariant, not quite on a stretched
+    grid, `rigid_checks`) is dropped: the gust displaces nothing, only the relative velocity is
+    equivalent. Returns ``nrmse`` (Brunton's e of the prediction against ``cl_gust``),
+    ``peak_ratio`` (the prediction's extreme over the gust's), the two peak times and the
+    prediction ``cl_plunge``."""
+    import dataclasses
+
+    plunge = dataclasses.replace(plunge, C_W=0.0)
+    t = np.asarray(t, dtype=float)
+    cl = np.asarray(cl_gust, dtype=float)
+    h_dot = -np.asarray(v_gust, dtype=float)
+    h = np.concatenate([[0.0], np.cumsum(0.5 * (h_dot[1:] + h_dot[:-1]) * np.diff(t))])
+    h_ddot = np.gradient(h_dot, t)
+    cl_eq = rom.simulate(plunge, t, (h, h_dot, h_ddot))
+    i, k = int(np.argmax(np.abs(cl))), int(np.argmax(np.abs(cl_eq)))
+    return {
+        "nrmse": rom.relative_l2_error(cl, cl_eq),
+        "peak_ratio": float(cl_eq[k] / cl[i]),
+        "t_peak_dns": float(t[i]),
+        "t_peak_plunge": float(t[k]),
+        "cl_plunge": cl_eq,
+    }
 
 
 # --------------------------------------------------------------------------------------------

@@ -125,6 +125,24 @@ rule control_summary:
         "../scripts/control_summary.py"
 
 
+# The open-loop gust against the plunge model driven by the gust's velocity at mid-chord
+# (validation.gust_plunge_equivalence); in `control` when plunge is an input (`rigid`).
+rule gust_plunge:
+    input:
+        gust=f"{DNS}/gust_open.nc",
+        plunge=f"{ROM}/plunge.nc",
+    output:
+        table="results/control/M{mach}/gust_plunge.csv",
+    log:
+        f"{LOGS}/control/M{{mach}}/gust_plunge.log",
+    conda:
+        "../../envs/flexwing.yaml"
+    params:
+        gust=cases.gust_spec(config),
+    script:
+        "../scripts/gust_plunge.py"
+
+
 rule control:
     input:
         expand(
@@ -133,3 +151,6 @@ rule control:
             input=[k for k in INPUTS if labels.mode_number(k)],
         ),
         f"{TAB}/control_summary.csv",
+        expand("results/control/M{mach}/gust_plunge.csv", mach=MACHS)
+        if "plunge" in INPUTS
+        else [],
