@@ -52,6 +52,7 @@ __all__ = [
     "gust_plunge_equivalence",
     "rigid_checks",
     "MACH_TOLERANCES",
+    "RIGID_TOLERANCES",
 ]
 
 
