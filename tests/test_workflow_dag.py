@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import functools
 import subprocess
 import sys
 from pathlib import Path
@@ -21,11 +22,17 @@ def dry_run(*args: str) -> subprocess.CompletedProcess:
 
 
 def job_counts(*args: str) -> dict[str, int]:
+    """Planned jobs per rule of a dry run (the same arguments are planned once per session)."""
+    return dict(_job_counts(args))
+
+
+@functools.cache
+def _job_counts(args: tuple[str, ...]) -> tuple[tuple[str, int], ...]:
     proc = dry_run(*args)
     assert proc.returncode == 0, proc.stdout + proc.stderr
     text = proc.stdout + proc.stderr
     assert "Job stats:" in text, text
-    return job_stats(text)
+    return tuple(job_stats(text).items())
 
 
 def expected(config_overrides=None, *files):
