@@ -85,6 +85,19 @@ def make_solver(nx, ny, dx_min, extent, bdim_order=1, viscous="explicit"):
     return s
 
 
+def best_time(f, repeats: int, blocks: int = 5) -> float:
+    """Best seconds per call of f() over `blocks` blocks of `repeats` back-to-back calls (one
+    call first, to compile and warm up)."""
+    f()
+    best = float("inf")
+    for _ in range(blocks):
+        t0 = time.perf_counter()
+        for _ in range(repeats):
+            f()
+        best = min(best, (time.perf_counter() - t0) / repeats)
+    return best
+
+
 def time_steps(s: Solver, steps: int, blocks: int = 5) -> tuple[float, float]:
     """(best, median) cell-steps/s over `blocks` timed blocks of `steps` full steps each
     (stability scan, step, forces). The best block is the machine's rate; the median shows how

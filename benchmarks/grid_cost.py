@@ -21,12 +21,11 @@ campaign_min_single=... campaign_min_multisine=...
 from __future__ import annotations
 
 import argparse
-import math
-import time
 from pathlib import Path
 
 import numba
 import yaml
+from dns_throughput import best_time
 
 from flexwing import cases
 from flexwing.config import merge, prepare
@@ -58,22 +57,9 @@ def step_cost(case: dict, t_start: float, steps: int) -> tuple[float, float, flo
     s = build_solver(validate_case(case))
     s.apply_body(s.q, 0.0)
     s.t = t_start
-    dt = s.stable_dt()
-    s.step(dt)
-    s.forces()  # compile / warm up
-    s.momentum_balance()
-    best = math.inf
-    for _ in range(3):
-        t0 = time.perf_counter()
-        for _ in range(steps):
-            dt = s.stable_dt()
-            s.step(dt)
-        best = min(best, (time.perf_counter() - t0) / steps)
-    t0 = time.perf_counter()
-    for _ in range(5):
-        s.forces()
-        s.momentum_balance()
-    return dt, best, (time.perf_counter() - t0) / 5
+    sec = best_time(lambda: s.step(s.stable_dt()), steps, blocks=3)
+    out = best_time(lambda: (s.forces(), s.momentum_balance()), 5, blocks=1)
+    return s.stable_dt(), sec, out
 
 
 def outputs(config) -> dict[str, float]:

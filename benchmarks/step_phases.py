@@ -22,10 +22,10 @@ from __future__ import annotations
 
 import argparse
 import collections
-import time
+import functools
 
 import numba
-from dns_throughput import make_solver  # the benchmark's solver: a sine-deflecting plate
+from dns_throughput import best_time, make_solver  # make_solver: a sine-deflecting plate
 
 from flexwing.dns import kernels as K
 from flexwing.dns import solver as S
@@ -73,18 +73,6 @@ class Capture:
             setattr(mod, name, f)
 
 
-def best_time(f, repeats: int, blocks: int = 5) -> float:
-    """Best seconds per call of f() over `blocks` blocks of `repeats` back-to-back calls."""
-    f()
-    best = float("inf")
-    for _ in range(blocks):
-        t0 = time.perf_counter()
-        for _ in range(repeats):
-            f()
-        best = min(best, (time.perf_counter() - t0) / repeats)
-    return best
-
-
 def profile(s, steps: int) -> tuple[float, dict[str, float], float]:
     """(seconds per step, seconds per step by phase, seconds per output) on the current
     thread count."""
@@ -96,15 +84,14 @@ def profile(s, steps: int) -> tuple[float, dict[str, float], float]:
     finally:
         cap.close()
     total = best_time(lambda: s.step(s.stable_dt()), steps)
-    phases = {}
+    phases = collections.Counter()
     for label, (f, args) in cap.args.items():
-        phases[MERGE.get(label, label)] = phases.get(MERGE.get(label, label), 0.0) + cap.calls[
-            label
-        ] * best_time(lambda f=f, args=args: f(*args), 20)
+        call = functools.partial(f, *args)
+        phases[MERGE.get(label, label)] += cap.calls[label] * best_time(call, 20)
     phases["stability_scan"] = best_time(s.stable_dt, 20)
     phases["other"] = total - sum(phases.values())
     out = best_time(lambda: (s.forces(), s.momentum_balance()), 5)
-    return total, phases, out
+    return total, dict(phases), out
 
 
 def serial_share(t1: float, tn: float, n: int) -> float:

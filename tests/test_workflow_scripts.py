@@ -316,7 +316,7 @@ def test_gust_plunge_script_compares_the_gust_with_the_plunge_model(tmp_path, th
 
     gust = {"amplitude": 0.01, "length": 6.0, "x_start": -3.0}
     t = np.linspace(0.0, 15.0, 1501)
-    v = np.array([float(Gust(**gust).v(0.5, ti)) for ti in t])
+    v = Gust(**gust).v(0.5, t)
     plunge = theodorsen_models["plunge"]
     cl = gust_plunge_equivalence(t, np.ones_like(t), v, plunge)["cl_plunge"]
     xr.Dataset({"cl": ("time", cl)}, coords={"time": t}, attrs={"mach": 0.2}).to_netcdf(

@@ -19,11 +19,13 @@ contract (dims ``time``, ``input``; ``cl``, ``W``, ``W_dot``, ``W_ddot``).
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from collections.abc import Mapping, Sequence
 
 import numpy as np
 import xarray as xr
+from scipy.integrate import cumulative_trapezoid
 from scipy.optimize import brentq
 
 from . import rom
@@ -585,13 +587,11 @@ def gust_plunge_equivalence(t, cl_gust, v_gust, plunge) -> dict:
     equivalent. Returns ``nrmse`` (Brunton's e of the prediction against ``cl_gust``),
     ``peak_ratio`` (the prediction's extreme over the gust's), the two peak times and the
     prediction ``cl_plunge``."""
-    import dataclasses
-
     plunge = dataclasses.replace(plunge, C_W=0.0)
     t = np.asarray(t, dtype=float)
     cl = np.asarray(cl_gust, dtype=float)
     h_dot = -np.asarray(v_gust, dtype=float)
-    h = np.concatenate([[0.0], np.cumsum(0.5 * (h_dot[1:] + h_dot[:-1]) * np.diff(t))])
+    h = cumulative_trapezoid(h_dot, t, initial=0.0)
     h_ddot = np.gradient(h_dot, t)
     cl_eq = rom.simulate(plunge, t, (h, h_dot, h_ddot))
     i, k = int(np.argmax(np.abs(cl))), int(np.argmax(np.abs(cl_eq)))

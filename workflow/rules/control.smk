@@ -152,5 +152,5 @@ rule control:
         ),
         f"{TAB}/control_summary.csv",
         expand("results/control/M{mach}/gust_plunge.csv", mach=MACHS)
-        if "plunge" in INPUTS
+        if "plunge" in RIGID
         else [],

@@ -1,7 +1,6 @@
 """Rule `gust_plunge`: the open-loop gust's lift against the plunge model driven by the gust's
 velocity at mid-chord, h_dot = -v_g(x = c/2, t) (validation.gust_plunge_equivalence)."""
 
-import numpy as np
 import pandas as pd
 import xarray as xr
 from _common import logged, save_table
@@ -17,7 +16,7 @@ def main(snakemake):
             t, cl = ds["time"].values, ds["cl"].values
             mach = float(ds.attrs["mach"])
         gust = Gust(**snakemake.params.gust)
-        v = np.array([float(gust.v(0.5, ti)) for ti in t])
+        v = gust.v(0.5, t)
         r = validation.gust_plunge_equivalence(t, cl, v, plunge)
         row = {"mach": mach, "amplitude": gust.amplitude, "length": gust.length}
         row.update({k: v for k, v in r.items() if k != "cl_plunge"})

@@ -53,8 +53,10 @@ class Gust:
         if not (np.isfinite(self.amplitude) and self.length > 0 and np.isfinite(self.x_start)):
             raise ValueError("gust: amplitude finite, length > 0, x_start finite")
 
-    def v(self, x, t: float) -> np.ndarray:
-        xi = self.x_start + float(t) - np.asarray(x, dtype=float)
+    def v(self, x, t) -> np.ndarray:
+        """v_g at positions x and time(s) t (broadcast: a row of x at one t, or one x over
+        many t)."""
+        xi = self.x_start + np.asarray(t, dtype=float) - np.asarray(x, dtype=float)
         inside = (xi >= 0.0) & (xi <= self.length)
         return np.where(
             inside, 0.5 * self.amplitude * (1.0 - np.cos(2.0 * np.pi * xi / self.length)), 0.0
