@@ -15,29 +15,39 @@ gas: {prandtl: 0.72, gamma: 1.4}
 # Weymouth & Yue 2011 (order 0, the zeroth-order blend, converges more slowly: README, "BDIM order")
 body: {thickness: 0.009, kernel_width: 2.0, pitch_axis: 0.25, bdim_order: 1}
 
-# laptop grid of the paper's family (paper: extent 60, nx 409, ny 460, dx_min 0.001)
-grid: {extent: 30.0, nx: 200, ny: 160, dx_min: 0.015}
+# laptop grid of the paper's family (paper: extent 60, nx 409, ny 460, dx_min 0.001): 200 x 160
+# nodes over 30 c, dx_min 0.004 with a node on each edge (6-7 % stretching per cell), chosen
+# from the measured table of docs/validation.md ("Choosing the default grid"): pulse lift at
+# peak W_dot 0.914 / 0.906 of piston theory (modes 1 / 3), C_W 5 / 2 / 11 % below the
+# converged values, about 20 min on 2 cores. The previous default (dx_min 0.015, explicit,
+# 8 min, C_W 20 / 8 / 43 % low) is the overlay config/coarse.yaml.
+grid: {extent: 30.0, nx: 200, ny: 160, dx_min: 0.004, align_edges: true}
 
-solver: {cfl: 1.2, checkpoint_minutes: 5.0}
-baseflow: {residual_tol: 1.0e-6, t_max: 200.0}
+# RKL2 super-time-stepping of the viscous terms: the step is the acoustic one (docs/dns.md)
+solver: {cfl: 1.2, checkpoint_minutes: 5.0, viscous: rkl2}
+# the base flow marched with local steps (a symmetric plate at zero incidence: no lift)
+baseflow: {residual_tol: 1.0e-6, t_max: 200.0, local_time_step: true}
 
 # identification pulse, linear ramp of eq. 7. Brunton's pulse (0.1 deg in 0.01 c/U);
 # the paper's is 10x shorter (a = 1000, t2 - t1 = 0.001), see config/paper.yaml
 pulse: {w_max: 0.0017453, a: 100.0, t1: 0.05, t2: 0.06, t_end: 30.0, dt_output: 0.01,
         dt_output_fine: 0.001, t_fine: 0.6}
 
-# validation: sinusoidal deflection, lift vs prescribed acceleration (paper fig. 3)
+# validation: sinusoidal deflection, lift vs prescribed acceleration (paper fig. 3), all four
+# frequencies in one multisine DNS per mode, fitted over the one base period (12.6 c/U) after
+# its ramp: consecutive periods agree to 0.13 % / 0.2 deg (docs/validation.md)
 sine:
+  excitation: multisine
   amplitude: 0.0017453
   omega: [0.5, 1.0, 2.0, 4.0]
   settle_time: 8.0
-  fit_periods: 2
+  fit_periods: 1
   ramp_periods: 1.0
   dt_output: 0.005
 
 # combined ramp-up/hold/ramp-down of modes 1-3 (eq. 6, a = 11 each; paper fig. 4).
 # Amplitudes of the order of the identification pulse (W = 0.0017): the models are linear.
-# Measured on the default grid (DNS vs model, Brunton's e): at these amplitudes 0.9 %; at 2x
+# Measured on the coarse grid (DNS vs model, Brunton's e): at these amplitudes 0.9 %; at 2x
 # 8.1 %; at 4x (0.01, -0.005, 0.005) 27 % -- mode 1 alone at W = 0.01 already gives 29 %, so the
 # lift is no longer linear in W there (see README, "Known limits").
 maneuvers:
@@ -52,8 +62,8 @@ maneuvers:
       mode3: {w_max: 0.00125}
 
 # ERA (flexwing.sysid.identify_pulse); order null: the smallest order whose refined pulse misfit
-# is within (1 + order_slack) x the best one. Slack 1 gives orders 20 / 20 / 19 for modes 1-3
-# (pulse e 0.14 / 0.14 / 0.67 %). It was chosen with the zeroth-order BDIM, where the library
+# is within (1 + order_slack) x the best one. Slack 1 gives orders 18 / 18 / 15 for modes 1-3
+# (pulse e 0.24 / 0.18 / 1.86 %; on the coarse grid 20 / 20 / 19 and 0.14-0.67 %). It was chosen with the zeroth-order BDIM, where the library
 # default 3 gave mode 3 order 14 at e 2.2 %, above the 1 % target.
 sysid: {order: null, order_slack: 1.0}
 
@@ -74,9 +84,10 @@ figures: {pulse_inputs: [mode1, mode2], fast_window: 0.5, shape_times: null, dpi
 # one thread per DNS job: on a small machine independent jobs in parallel scale best
 resources: {dns_threads: 1, baseflow_threads: 2, dns_mem_mb: 2000, dns_runtime_min: 120}
 
-# `snakemake grid_convergence`: mode-1 pulse on three grids of the default family, coarsest
-# first, refinement ratio sqrt(2) in dx_min and node counts; the medium grid is the default one
-# (the fine one costs ~4x the default: about 10 min on 2 cores for its base flow and pulse)
+# `snakemake grid_convergence`: mode-1 pulse on three grids of the coarse family, coarsest
+# first, refinement ratio sqrt(2) in dx_min and node counts; the medium grid is config/coarse.yaml's
+# (the grids take this config's other grid keys and numerics: the committed study was run with
+# --configfile config/coarse.yaml, about 10 min on 2 cores for the fine grid's base flow and pulse)
 # Node counts are even in both directions on every grid, as on the default one: an odd ny puts a
 # node on the plate's centre line and an odd nx one at mid-chord, which changes how the thin
 # plate is sampled and breaks the family.

@@ -10,5 +10,5 @@ grid: {extent: 30.0, nx: 207, ny: 166, dx_min: 0.0020713292, align_edges: true}
 solver: {viscous: rkl2, step_independent: true}
 baseflow: {local_time_step: true, residual_tol: 3.0e-6}
 # two validation frequencies per mode (the default campaign's 0.5-4 band, ends and middle)
-sine: {omega: [1.0, 4.0]}
+sine: {omega: [1.0, 4.0], excitation: single, fit_periods: 2}
 resources: {dns_threads: 1, baseflow_threads: 2}

@@ -1,4 +1,5 @@
-# The Mach sweep (issue 22): modes 1 and 2 at M = 0.1, 0.2 and 0.3 on the default grid.
+# The Mach sweep (issue 22): modes 1 and 2 at M = 0.1, 0.2 and 0.3 on the coarse grid
+# (config/coarse.yaml, the default until issue 20).
 # Overlays config/config.yaml:
 #   snakemake mach_sweep --cores 2 --configfile config/mach_sweep.yaml
 # (the target before --configfile, which takes every word after it as a file)
@@ -12,5 +13,9 @@ mach: [0.1, 0.2, 0.3]
 # the step grows with M (acoustic limit), and the stage blend's steady state moves with the step
 # (docs/dns.md): with it mode 1's C_W fell 4 % per 0.1 in M on this grid. The step-independent
 # blend keeps the Mach trend physical.
-solver: {step_independent: true}
+# the coarse grid's numerics (config/coarse.yaml), on which the committed sweep was run
+grid: {dx_min: 0.015, align_edges: false}
+solver: {viscous: explicit, step_independent: true}
+baseflow: {local_time_step: false}
+sine: {excitation: single, fit_periods: 2}
 figures: {pulse_inputs: [mode1, mode2]}

@@ -6,7 +6,8 @@
 # identification's settling check fails at t = 20 (docs/results/README.md).
 modes: [1]
 rigid: []
-grid: {extent: 60.0, nx: 409, ny: 460, dx_min: 0.001}
+grid: {extent: 60.0, nx: 409, ny: 460, dx_min: 0.001, align_edges: false}
+sine: {excitation: single, fit_periods: 2}
 solver: {viscous: rkl2, step_independent: true}
 # the base flow to residual 2e-3 (t = 1.5 at this grid's viscous step): its lift is zero
 # by symmetry at any residual, and on the lean s2 grid the pulse peak from a base flow marched

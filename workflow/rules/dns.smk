@@ -39,6 +39,9 @@ use rule baseflow as pulse with:
     benchmark:
         f"{BENCH}/dns/M{{mach}}/pulse/{{input}}.tsv"
     threads: DNS_RESOURCES["dns_threads"]
+    # the long runs first, the short maneuver last: on 2 cores the campaign's seven one-thread
+    # runs then pack into the shortest wall time (2 min less than in the order Snakemake chose)
+    priority: 2
     params:
         runner="forced",
         case=dns_case("pulse"),
@@ -78,6 +81,7 @@ use rule pulse as maneuver with:
         f"{LOGS}/dns/M{{mach}}/maneuver/{{name}}.log",
     benchmark:
         f"{BENCH}/dns/M{{mach}}/maneuver/{{name}}.tsv"
+    priority: 1
     params:
         runner="forced",
         case=dns_case("maneuver"),

@@ -1,0 +1,13 @@
+# The previous default campaign (until issue 20 chose dx_min 0.004): the same 200 x 160 nodes
+# over 30 c with dx_min 0.015, edges not aligned (the 0.9 % plate represented about 6 % thick),
+# the explicit viscous step, a base flow marched with one global step and one DNS per
+# validation frequency fitted over two periods. 39 jobs, 17 of them DNS, 8-13 min on 2 cores.
+# Overlays config/config.yaml, and reproduces every result docs/ reports for "the coarse grid"
+# (the README's "laptop grid" before issue 20), the grid-convergence and default studies too:
+#   snakemake --cores 2 --configfile config/coarse.yaml
+# Measured (docs/validation.md): C_W 1.83 / 1.82 / 0.32 for modes 1-3, 20 / 8 / 43 % below the
+# converged values; pulse lift at peak W_dot 0.822 / 0.817 of piston theory.
+grid: {dx_min: 0.015, align_edges: false}
+solver: {viscous: explicit}
+baseflow: {local_time_step: false}
+sine: {excitation: single, fit_periods: 2}
