@@ -13,9 +13,10 @@ with `flexwing.validation.multisine_response`, and prints the changes of C_L / W
 them: first against two (what ``fit_periods: 1`` changes) and last against first (how much the
 slow transient still moves a one-period fit from one period to the next).
 
-Usage (multisine runs of one config, e.g. config/fine_campaign.yaml with fit_periods 2):
+Usage, on the default campaign's multisine runs made with two fit periods:
+  snakemake --cores 2 results/dns/M0.2/multisine/mode{1,2,3}.nc --config 'sine={fit_periods: 2}'
   python benchmarks/multisine_periods.py results/dns/M0.2/multisine/mode*.nc \
-      --omega 0.5,1,2,4 --out docs/results/fine_campaign/multisine_periods.csv
+      --omega 0.5,1,2,4 --out docs/results/default/multisine_periods.csv
 """
 
 from __future__ import annotations

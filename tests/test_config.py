@@ -52,7 +52,7 @@ def test_every_shipped_config_and_study_validates_and_builds_valid_cases():
     """config.yaml, the paper overlay and every study of config/studies build valid DNS cases;
     the user's config/ holds only what a user edits."""
     shipped = [
-        "config.yaml", "converged.yaml", "fine_campaign.yaml", "mach_sweep.yaml", "paper.yaml",
+        "coarse.yaml", "config.yaml", "converged.yaml", "mach_sweep.yaml", "paper.yaml",
         "paper_pulse.yaml",
     ]  # fmt: skip
     assert sorted(p.name for p in (ROOT / "config").glob("*.yaml")) == shipped
@@ -98,7 +98,13 @@ def test_paper_config_reproduces_the_paper(default):
     paper = load("config/paper.yaml")
     assert paper["modes"] == list(range(1, 11))
     case = cases.pulse_case(paper, "0.2", "mode1")
-    assert case["grid"] == {"extent": 60.0, "nx": 409, "ny": 460, "dx_min": 0.001}
+    assert case["grid"] == {
+        "extent": 60.0,
+        "nx": 409,
+        "ny": 460,
+        "dx_min": 0.001,
+        "align_edges": False,
+    }
     man = case["inputs"]["mode1"]
     assert man == {"kind": "linear_ramp", "w_max": 0.0017453, "a": 1000.0, "t1": 0.01, "t2": 0.011}
     assert case["flow"]["mach"] == 0.2 and case["flow"]["reynolds"] == 100.0
@@ -120,18 +126,41 @@ def test_converged_profile_runs_the_lean_s2_grid_with_rkl2_and_the_step_independ
     assert len(conv["sine"]["omega"]) >= 2 and conv["modes"] == [1, 2, 3]
 
 
-def test_fine_campaign_is_the_default_campaign_on_a_finer_grid(default):
-    """config/fine_campaign.yaml: the default campaign's nodes and runs with dx_min 0.004, edges
-    aligned, RKL2 and one multisine per mode (the measured row of docs/validation.md)."""
-    fine = load("config/fine_campaign.yaml")
-    assert job_counts(fine)["multisine"] == 3 and job_counts(fine).get("sine", 0) == 0
-    for job, case in cases.all_cases(fine).items():
-        assert case["grid"] == {**default["grid"], "dx_min": 0.004, "align_edges": True}, job
+def test_default_campaign_is_the_measured_grid_choice(default):
+    """The default campaign is the row of docs/validation.md ("Choosing the default grid") that
+    meets both targets: 200 x 160 nodes over 30 c, dx_min 0.004 with the edges on nodes, RKL2
+    with the stage blend, a local-step base flow and one multisine per mode fitted over one
+    base period."""
+    assert job_counts(default)["multisine"] == 3 and job_counts(default).get("sine", 0) == 0
+    grid = {"extent": 30.0, "nx": 200, "ny": 160, "dx_min": 0.004, "align_edges": True}
+    for job, case in cases.all_cases(default).items():
+        assert case["grid"] == grid, job
         assert case["time"]["viscous"] == "rkl2", job
         assert not case["numerics"].get("step_independent", False), job
-    assert {k: fine[k] for k in ("modes", "mach", "pulse")} == {
-        k: default[k] for k in ("modes", "mach", "pulse")
-    }
+    assert default["baseflow"]["local_time_step"] is True
+    assert default["sine"]["fit_periods"] == 1
+
+
+@pytest.mark.parametrize("overlay", ["coarse.yaml", "mach_sweep.yaml"])
+def test_coarse_overlays_keep_the_previous_default_numerics(default, overlay):
+    """config/coarse.yaml is the default until issue 20 (the grid and numerics of every result
+    docs/ reports for the coarse grid), and the Mach sweep, run on it, pins the same: dx_min
+    0.015 without aligned edges, the explicit step, a global-step base flow, one DNS per
+    frequency fitted over two periods; modes, Mach, pulse and maneuvers as the default's."""
+    cfg = load(f"config/{overlay}")
+    for job, case in cases.all_cases(cfg, grid_convergence=overlay == "coarse.yaml").items():
+        case = validate_case(copy.deepcopy(case))
+        if job.startswith(("baseflow", "pulse", "sine", "maneuver")):
+            assert case["grid"]["dx_min"] == 0.015 and case["grid"]["nx"] == 200, job
+        if not job.startswith("steady"):  # (studies set their own grids and base-flow marches)
+            assert not case["grid"].get("align_edges", False), job
+            assert not case.get("baseflow", {}).get("local_time_step", False), job
+        assert case["time"].get("viscous", "explicit") == "explicit", job
+    assert cfg["sine"]["excitation"] == "single" and cfg["sine"]["fit_periods"] == 2
+    if overlay == "coarse.yaml":
+        assert job_counts(cfg)["sine"] == 12
+        keys = ("modes", "mach", "pulse", "maneuvers", "sysid", "control")
+        assert {k: cfg[k] for k in keys} == {k: default[k] for k in keys}
 
 
 def test_sweep_fans_out(default):
@@ -139,7 +168,7 @@ def test_sweep_fans_out(default):
     counts = job_counts(sweep)
     assert counts["pulse"] == 8
     assert counts["baseflow"] == 2
-    assert counts["sine"] == 4 * 2 * 4
+    assert counts["multisine"] == 4 * 2 and counts.get("sine", 0) == 0
     pulses = [k for k in cases.all_cases(sweep) if k.startswith("pulse")]
     assert len(pulses) == 8 and "pulse M0.1 mode4" in pulses
 
@@ -352,13 +381,15 @@ def test_steady_lift_null_input_drops_an_inherited_one(default):
 
 
 def test_local_time_step_reaches_base_flow_and_steady_cases_only_when_set(default):
-    """baseflow.local_time_step: absent from the cases unless set, so that the default
-    campaign's cases (the rules' params) do not change; set, it reaches base flows and steady
-    runs; not a boolean, the schema refuses it naming the key."""
-    assert (
-        "local_time_step" not in cases.steady_case(default, "default", "fine", "mode1")["baseflow"]
-    )
-    assert "local_time_step" not in cases.baseflow_case(default, 0.2)["baseflow"]
+    """baseflow.local_time_step: false in the validated cases unless set true (config/coarse.yaml
+    sets it false, as it was before the key existed); true (the default campaign's), it
+    reaches base flows and steady runs; not a boolean, the schema refuses it naming the key."""
+    coarse = load("config/coarse.yaml")
+    for case in (
+        cases.steady_case(coarse, "default", "fine", "mode1"),
+        cases.baseflow_case(coarse, 0.2),
+    ):
+        assert validate_case(case)["baseflow"]["local_time_step"] is False
     lts = load(overrides={"baseflow": {"local_time_step": True}})
     for case in (
         cases.steady_case(lts, "default", "fine", "mode1"),
@@ -428,7 +459,8 @@ def test_new_numerics_keys_stay_out_of_the_cases_unless_set(default):
     (as baseflow.local_time_step and grid.align_edges), so the base-flow and checkpoint keys of
     runs made before them do not change (a base flow keyed on them was refused by every pulse
     restarted from it); set, they reach the case."""
-    for case in (cases.baseflow_case(default, "0.2"), cases.pulse_case(default, "0.2", "mode1")):
+    coarse = load("config/coarse.yaml")  # the explicit scheme, set as such
+    for case in (cases.baseflow_case(coarse, "0.2"), cases.pulse_case(coarse, "0.2", "mode1")):
         v = validate_case(case)
         assert "viscous" not in v["time"] and "step_independent" not in v["numerics"]
     on = load(overrides={"solver": {"viscous": "rkl2", "step_independent": True}})

@@ -38,9 +38,12 @@ def test_hankel_singular_values_are_those_of_the_gramians():
     A, B, C = _random_stable()
     Wc = sla.solve_continuous_lyapunov(A, -B @ B.T)
     Wo = sla.solve_continuous_lyapunov(A.T, -C.T @ C)
-    ref = np.sort(np.sqrt(np.abs(np.linalg.eigvals(Wc @ Wo))))[::-1]
-    # the reference squares the condition number (eigenvalues of the Gramians' product), so it
-    # is itself good to about 1e-7 for the smallest values here
+    # the reference: the eigenvalues of the symmetric Lc^T Wo Lc (Lc the Cholesky factor of Wc)
+    # are the squared Hankel singular values; eigvalsh keeps them to about 1e-8 here. The
+    # eigenvalues of the unsymmetric product Wc Wo were 1.9e-6 off for the smallest one on an
+    # AMD EPYC host, where a 40-digit (mpmath) reference put hankel_singular_values within 5e-11
+    Lc = sla.cholesky(0.5 * (Wc + Wc.T), lower=True)
+    ref = np.sqrt(np.sort(np.linalg.eigvalsh(Lc.T @ Wo @ Lc))[::-1])
     np.testing.assert_allclose(hankel_singular_values(A, B, C), ref, rtol=1e-6)
 
 
@@ -117,3 +120,28 @@ def test_reduced_model_lift_error_is_within_glovers_bound_in_time(identified):
         bound = 2.0 * red.diagnostics["hsv_discarded_sum"] * wdd_norm
         # the bound, up to the trapezoid rule's error on 12 001 samples (well under 1e-3)
         assert err <= bound * (1 + 1e-3), (r, err, bound)
+
+
+def test_full_order_reduction_is_the_balanced_realisation_of_a_badly_scaled_model():
+    """At the model's own order reduce_model returns the balanced realisation: the same
+    transfer function (to 1e-9), equal diagonal Gramians (the Hankel singular values, to
+    1e-8 relative) and a C of the scale of B, whatever the scaling of the identified states (a
+    state scaled by 1e6 gave the servo's Riccati solver an unsolvable problem)."""
+    A, B, C = _random_stable()
+    S = np.diag(np.logspace(0, 6, A.shape[0]))  # states of scales 1 ... 1e6
+    As, Bs, Cs = np.linalg.solve(S, A @ S), np.linalg.solve(S, B), C @ S
+    assert np.linalg.norm(Cs) > 1e5
+    model = PulseModel(A=As, B=Bs, C=Cs, C_W=1.0, C_Wdot=0.5, C_Wddot=0.0,
+                       hsv=np.zeros(A.shape[0]), order=A.shape[0], order_reason="test",
+                       diagnostics={}, input="mode1", mach=0.2)  # fmt: skip
+    bal = reduce_model(model, model.order)
+    w = np.logspace(-3, 3, 400)
+    G = _tf(A, B, C, w)
+    assert np.max(np.abs(_tf(bal.A, bal.B, bal.C, w) - G)) < 1e-9 * np.max(np.abs(G))
+    Wc = sla.solve_continuous_lyapunov(bal.A, -bal.B @ bal.B.T)
+    Wo = sla.solve_continuous_lyapunov(bal.A.T, -bal.C.T @ bal.C)
+    hsv = hankel_singular_values(A, B, C)
+    np.testing.assert_allclose(np.diag(Wc), hsv, rtol=1e-8)
+    np.testing.assert_allclose(Wc, Wo, atol=1e-8 * hsv[0])
+    assert np.linalg.norm(bal.C) < 10 * np.linalg.norm(B) + 10
+    assert "balanced realisation" in bal.order_reason

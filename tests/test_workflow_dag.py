@@ -48,7 +48,7 @@ def check(counts, want):
 def test_default_campaign_dag():
     counts = job_counts()
     check(counts, expected())
-    check(counts, {"baseflow": 1, "pulse": 3, "sine": 12, "maneuver": 1, "rom": 1})
+    check(counts, {"baseflow": 1, "pulse": 3, "multisine": 3, "sine": 0, "maneuver": 1, "rom": 1})
     for fig in ("fig1_maneuver", "fig2_pulse_response", "fig3_bode", "fig4_combined_maneuver"):
         assert counts[fig] == 1
     assert counts["pulse_vs_mode"] == 1 and "pulse_vs_mach" not in counts
@@ -59,24 +59,27 @@ def test_default_campaign_dag():
 def test_sweep_config_fans_out_to_eight_pulses():
     counts = job_counts("--configfile", "tests/configs/sweep.yaml")
     check(counts, expected(None, "tests/configs/sweep.yaml"))
-    check(counts, {"baseflow": 2, "pulse": 8, "identify": 8, "rom": 2, "sine": 32, "bode": 8})
+    check(counts, {"baseflow": 2, "pulse": 8, "identify": 8, "rom": 2, "multisine": 8, "bode": 8})
     assert counts["pulse_vs_mach"] == 1 and counts["pulse_vs_mode"] == 1
 
 
 def test_command_line_override():
     counts = job_counts("--config", "modes=[1,2]")
-    check(counts, {"pulse": 2, "identify": 2, "sine": 8, "maneuver": 1})
+    check(counts, {"pulse": 2, "identify": 2, "multisine": 2, "maneuver": 1})
     counts = job_counts("--config", "modes=[1,2]", "mach=[0.1,0.3]", "rigid=[pitch]")
     check(counts, {"baseflow": 2, "pulse": 6, "rom": 2})
 
 
-def test_multisine_excitation_plans_one_validation_run_per_input_and_the_check_both():
-    """sine.excitation multisine: one multisine DNS per input feeds each Bode check instead of
-    one run per frequency; `multisine_check` plans both kinds for the comparison table."""
-    over = "sine={excitation: multisine}"
-    counts = job_counts("--config", over)
-    check(counts, expected({"sine": {"excitation": "multisine"}}))
-    check(counts, {"multisine": 3, "sine": 0, "bode": 3, "campaign_cost": 1})
+def test_single_and_multisine_excitation_plan_their_validation_runs_and_the_check_both():
+    """sine.excitation multisine (the default): one multisine DNS per input feeds each Bode
+    check; single: one run per frequency (config/coarse.yaml); `multisine_check` plans both
+    kinds for the comparison table."""
+    counts = job_counts("--config", "sine={excitation: single}")
+    check(counts, expected({"sine": {"excitation": "single"}}))
+    check(counts, {"multisine": 0, "sine": 12, "bode": 3, "campaign_cost": 1})
+    coarse = job_counts("--configfile", "config/coarse.yaml")
+    check(coarse, expected(None, "config/coarse.yaml"))
+    check(coarse, {"baseflow": 1, "pulse": 3, "sine": 12, "multisine": 0, "maneuver": 1})
     counts = job_counts("multisine_check")
     check(counts, {"multisine": 3, "sine": 12, "multisine_check": 1, "bode": 0})
     proc = dry_run("--config", "sine={excitation: multisine, omega: [1.0, 1.4142]}")

@@ -64,19 +64,28 @@ def balanced_truncation(A, B, C, order: int):
     n = A.shape[0]
     if not 1 <= order <= n:
         raise ValueError(f"order must be in 1..{n}, got {order}")
+    # a diagonal rescaling first, so that each state reaches the input and the output equally
+    # (|B_i| = |C_i|): the Gramians of a badly scaled realisation (an identified state 1e6
+    # times too small) would otherwise lose their small eigenvalues to round-off
+    bn, cn = np.linalg.norm(B, axis=1), np.linalg.norm(C, axis=0)
+    ok = (bn > 0) & (cn > 0)
+    d = np.ones_like(bn)
+    d[ok] = np.sqrt(bn[ok] / cn[ok])
+    A, B, C = A * d[None, :] / d[:, None], B / d[:, None], C * d[None, :]
     Lc, Lo = _gramian_factors(A, B, C)
     U, s, Vt = np.linalg.svd(Lo.T @ Lc)
     if s[order - 1] <= 1e-14 * s[0]:
         raise ValueError(f"order {order} keeps a state of Hankel singular value {s[order - 1]:.2e}")
     sr = 1.0 / np.sqrt(s[:order])
-    T = Lc @ Vt[:order].T * sr  # balancing transformation (n, r)
+    T = Lc @ Vt[:order].T * sr  # balancing transformation (n, r) of the rescaled states
     Ti = (sr[:, None] * U[:, :order].T) @ Lo.T  # its left inverse (r, n)
     return Ti @ A @ T, Ti @ B, C @ T, s
 
 
 def reduce_model(model: PulseModel, order: int) -> PulseModel:
-    """The PulseModel with its transient reduced to `order` states by balanced truncation;
-    C_W, C_Wdot and C_Wddot unchanged."""
+    """The PulseModel with its transient reduced to `order` states by balanced truncation (at
+    the model's own order: its balanced realisation, the same transfer function with states of
+    comparable scale); C_W, C_Wdot and C_Wddot unchanged."""
     Ar, Br, Cr, hsv = balanced_truncation(model.A, model.B, model.C, order)
     diag = dict(model.diagnostics)
     diag["reduced_from_order"] = int(model.order)
@@ -88,7 +97,11 @@ def reduce_model(model: PulseModel, order: int) -> PulseModel:
         C=Cr,
         hsv=hsv,
         order=order,
-        order_reason=f"balanced truncation of the order-{model.order} identified model to {order}",
+        order_reason=(
+            f"balanced truncation of the order-{model.order} identified model to {order}"
+            if order < model.order
+            else f"the balanced realisation of the order-{order} identified model"
+        ),
         diagnostics=diag,
     )
 

@@ -25,8 +25,9 @@ def main(snakemake):
         write_csv_atomic(table, snakemake.output.table)
         print(table.to_string())
         print(f"{model.input}: order {model.order} -> {order}")
-        rom.save_model(reduce_model(model, order) if order < model.order else model,
-                       snakemake.output.model)  # fmt: skip
+        # balanced also at the full order: an identified realisation can be badly scaled (the
+        # default grid's mode 3, C of norm 1.6e6), which the servo's Riccati solver refuses
+        rom.save_model(reduce_model(model, order), snakemake.output.model)
 
 
 if __name__ == "__main__":

@@ -1,16 +1,16 @@
-closed_loop_spectral_radius: 0.9918442437151328
+closed_loop_spectral_radius: 0.9892042123357504
 stable: true
-disk_gain_margin_db_mode1: 10.966743150091068
-disk_phase_margin_deg_mode1: 58.40551738056745
-disk_gain_margin_db_mode2: 8.009035116975182
-disk_phase_margin_deg_mode2: 46.625234130071064
-disk_gain_margin_db_mode3: 27.672115531760085
-disk_phase_margin_deg_mode3: 85.2652221741354
-disk_gain_margin_db_min: 8.009035116975182
-disk_phase_margin_deg_min: 46.625234130071064
-disk_gain_margin_db_output: 10.751387702635819
-disk_phase_margin_deg_output: 57.65337970851656
-S_peak: 1.408207097926215
+disk_gain_margin_db_mode1: 10.576371244539668
+disk_phase_margin_deg_mode1: 57.03041046067851
+disk_gain_margin_db_mode2: 7.7424367795026185
+disk_phase_margin_deg_mode2: 45.404007196712286
+disk_gain_margin_db_mode3: 28.72642150997227
+disk_phase_margin_deg_mode3: 85.80591172218048
+disk_gain_margin_db_min: 7.7424367795026185
+disk_phase_margin_deg_min: 45.404007196712286
+disk_gain_margin_db_output: 10.902912323432938
+disk_phase_margin_deg_output: 58.18423375116216
+S_peak: 1.3984607643658535
 S_peak_omega: 28.76183983517848
 rhp_zeros_z: []
 rhp_zeros_s: []
@@ -28,8 +28,8 @@ design:
   integral_time: 1.0
   noise_ratio: 0.01
   W_per_unit_lift:
-  - 0.2704365173908734
-  - 0.2697212303939666
-  - 0.04785211656226368
-  lqr_poles_max_abs: 0.9918312894145016
-  estimator_poles_max_abs: 0.9918442437151334
+  - 0.24026399336904627
+  - 0.22819391929587862
+  - 0.04914975400976268
+  lqr_poles_max_abs: 0.9892042123357528
+  estimator_poles_max_abs: 0.9889156555721801
