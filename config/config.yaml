@@ -19,7 +19,7 @@ body: {thickness: 0.009, kernel_width: 2.0, pitch_axis: 0.25, bdim_order: 1}
 # nodes over 30 c, dx_min 0.004 with a node on each edge (6-7 % stretching per cell), chosen
 # from the measured table of docs/validation.md ("Choosing the default grid"): pulse lift at
 # peak W_dot 0.914 / 0.906 of piston theory (modes 1 / 3), C_W 5 / 2 / 11 % below the
-# converged values, about 20 min on 2 cores. The previous default (dx_min 0.015, explicit,
+# converged values, 19 min on 2 cores. The previous default (dx_min 0.015, explicit,
 # 8 min, C_W 20 / 8 / 43 % low) is the overlay config/coarse.yaml.
 grid: {extent: 30.0, nx: 200, ny: 160, dx_min: 0.004, align_edges: true}
 
@@ -63,8 +63,9 @@ maneuvers:
 
 # ERA (flexwing.sysid.identify_pulse); order null: the smallest order whose refined pulse misfit
 # is within (1 + order_slack) x the best one. Slack 1 gives orders 18 / 18 / 15 for modes 1-3
-# (pulse e 0.24 / 0.18 / 1.86 %; on the coarse grid 20 / 20 / 19 and 0.14-0.67 %). It was chosen with the zeroth-order BDIM, where the library
-# default 3 gave mode 3 order 14 at e 2.2 %, above the 1 % target.
+# (pulse e 0.25 / 0.19 / 1.86 %; on the coarse grid 20 / 20 / 19 and 0.14-0.67 %). It was
+# chosen with the zeroth-order BDIM, where the library default 3 gave mode 3 order 14 at e
+# 2.2 %, above the 1 % target.
 sysid: {order: null, order_slack: 1.0}
 
 # Lift feedback (target `control`, not in `all`): an LQG servo on the reduced models of every

@@ -26,7 +26,9 @@ rule baseflow:
         "../scripts/dns.py"
 
 
-# forced runs, restarted from the base flow of their Mach number
+# forced runs, restarted from the base flow of their Mach number. Priorities: the long runs
+# first, the short maneuver last; on 2 cores the default campaign's seven one-thread runs then
+# pack tighter (18.6 min against 19.8 in the order Snakemake chose, docs/results/README.md)
 
 
 use rule baseflow as pulse with:
@@ -38,10 +40,8 @@ use rule baseflow as pulse with:
         f"{LOGS}/dns/M{{mach}}/pulse/{{input}}.log",
     benchmark:
         f"{BENCH}/dns/M{{mach}}/pulse/{{input}}.tsv"
-    threads: DNS_RESOURCES["dns_threads"]
-    # the long runs first, the short maneuver last: on 2 cores the campaign's seven one-thread
-    # runs then pack into the shortest wall time (2 min less than in the order Snakemake chose)
     priority: 2
+    threads: DNS_RESOURCES["dns_threads"]
     params:
         runner="forced",
         case=dns_case("pulse"),
