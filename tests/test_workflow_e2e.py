@@ -58,8 +58,8 @@ def test_every_output_exists_and_opens(campaign_dir):
         "dns/M0.2/baseflow.nc",
         "dns/M0.2/pulse/mode1.nc",
         "dns/M0.2/pulse/mode2.nc",
-        "dns/M0.2/sine/mode1_w2.nc",
-        "dns/M0.2/sine/mode2_w2.nc",
+        "dns/M0.2/multisine/mode1.nc",
+        "dns/M0.2/multisine/mode2.nc",
         "dns/M0.2/maneuver/combined.nc",
         "rom/M0.2/mode1.nc",
         "rom/M0.2/mode2.nc",
@@ -102,7 +102,7 @@ def test_every_output_exists_and_opens(campaign_dir):
     # every DNS job left a progress log and a benchmark
     log = (res / "logs/dns/M0.2/pulse/mode1.log").read_text()
     assert "cell-steps/s" in log and "ETA" in log
-    assert (res / "benchmarks/dns/M0.2/sine/mode1_w2.tsv").exists()
+    assert (res / "benchmarks/dns/M0.2/multisine/mode1.tsv").exists()
 
 
 def test_report_builds(campaign_dir):
@@ -127,7 +127,7 @@ def test_rerun_has_nothing_to_do_and_an_edit_reruns_only_what_changed(campaign_d
     assert edit.returncode == 0, edit.stderr[-3000:]
     counts = planned(edit)
     assert counts.get("maneuver") == 1 and counts.get("maneuver_compare") == 1
-    for rule in ("baseflow", "pulse", "sine", "identify", "rom", "bode"):
+    for rule in ("baseflow", "pulse", "multisine", "identify", "rom", "bode"):
         assert rule not in counts, (rule, counts)
 
 

@@ -1,5 +1,6 @@
 # End-to-end test (tests/test_workflow_e2e.py): tiny grid, short times, two modes, one
 # frequency. Checks the plumbing, not the physics: its models are not expected to validate.
+# The default's numerics (RKL2, local-step base flow, aligned edges, one multisine per mode).
 modes: [1, 2]
 mach: [0.2]
 grid: {extent: 10.0, nx: 48, ny: 40, dx_min: 0.05}
