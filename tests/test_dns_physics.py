@@ -250,20 +250,21 @@ def test_cylinder_re100_m02():
 
 @pytest.mark.physics
 def test_gust_reaches_the_plate_position_as_prescribed():
-    """The sponge-imposed 1 - cos gust (control.gust of the default config) on the default grid
-    without a body: at the plate's leading edge its transverse velocity follows the frozen
-    gust v_g(0, t). Reference: the exact inviscid solution (a v(x - U t) wave is
-    divergence-free). Tolerances: peak 10 % (viscous decay over the ~15 c travelled at Re 100,
-    nu k^2 t ~ 0.04 for the gust's wavenumber, plus the imposition in the sponge's ramp), rms
-    difference 5 % of the amplitude, timing 0.2 c/U. Measured: 0.94, 2.5 %, 0.03."""
-    from conftest import load_campaign
+    """The sponge-imposed 1 - cos gust (control.gust of the default config) on the coarse grid
+    (config/coarse.yaml, where it was measured) without a body: at the plate's leading edge its
+    transverse velocity follows the frozen gust v_g(0, t). Reference: the exact inviscid
+    solution (a v(x - U t) wave is divergence-free). Tolerances: peak 10 % (viscous decay over
+    the ~15 c travelled at Re 100, nu k^2 t ~ 0.04 for the gust's wavenumber, plus the
+    imposition in the sponge's ramp), rms difference 5 % of the amplitude, timing 0.2 c/U.
+    Measured: 0.94, 2.5 %, 0.03."""
+    from conftest import ROOT, load_campaign
 
     from flexwing import cases
     from flexwing.dns.bdim import NoBody
     from flexwing.dns.case import validate_case
     from flexwing.dns.setup import build_solver
 
-    cfg = load_campaign()
+    cfg = load_campaign(ROOT / "config" / "coarse.yaml")
     g = cfg["control"]["gust"]
     case = validate_case(cases.gust_open_case(cfg, "0.2"))
     s = build_solver(case, with_inputs=False)
