@@ -32,6 +32,12 @@ from flexwing.maneuvers import base_frequency
 from flexwing.validation import multisine_response
 
 
+def _change(new: dict, ref: dict) -> tuple[float, float]:
+    """|H_new / H_ref| - 1 and the phase of H_new / H_ref in degrees (H = C_L / W_ddot)."""
+    ratio = new["H_Wddot"] / ref["H_Wddot"]
+    return abs(ratio) - 1, math.degrees(np.angle(ratio))
+
+
 def window_rows(ds: xr.Dataset, omegas: list[float]) -> list[dict]:
     """One row per frequency: |H| and phase over the three windows, and their changes."""
     period = 2 * math.pi / base_frequency(omegas)
@@ -41,19 +47,16 @@ def window_rows(ds: xr.Dataset, omegas: list[float]) -> list[dict]:
     first = multisine_response(ds.sel(time=slice(None, t_end - period + 1e-9)), omegas, 1)
     rows = []
     for a, b, c in zip(two, first, last, strict=True):
-        rows.append(
-            {
-                "input": a["input"],
-                "omega": a["omega"],
-                "magnitude_two": a["magnitude"],
-                "phase_deg_two": a["phase_deg"],
-                "first_window": f"{b['t_start']:.3f}-{b['t_stop']:.3f}",
-                "first_vs_two_mag": abs(b["H_Wddot"] / a["H_Wddot"]) - 1,
-                "first_vs_two_phase_deg": math.degrees(np.angle(b["H_Wddot"] / a["H_Wddot"])),
-                "last_vs_first_mag": abs(c["H_Wddot"] / b["H_Wddot"]) - 1,
-                "last_vs_first_phase_deg": math.degrees(np.angle(c["H_Wddot"] / b["H_Wddot"])),
-            }
-        )
+        row = {
+            "input": a["input"],
+            "omega": a["omega"],
+            "magnitude_two": a["magnitude"],
+            "phase_deg_two": a["phase_deg"],
+            "first_window": f"{b['t_start']:.3f}-{b['t_stop']:.3f}",
+        }
+        row["first_vs_two_mag"], row["first_vs_two_phase_deg"] = _change(b, a)
+        row["last_vs_first_mag"], row["last_vs_first_phase_deg"] = _change(c, b)
+        rows.append(row)
     return rows
 
 
@@ -71,11 +74,9 @@ def main(argv=None):
             f"{r['first_vs_two_phase_deg']:+.3f} deg; last vs first "
             f"{r['last_vs_first_mag']:+.2e}, {r['last_vs_first_phase_deg']:+.3f} deg"
         )
-    worst = {
-        k: max(abs(r[k]) for r in rows)
-        for k in ("first_vs_two_mag", "first_vs_two_phase_deg", "last_vs_first_mag")
-    }
-    worst["last_vs_first_phase_deg"] = max(abs(r["last_vs_first_phase_deg"]) for r in rows)
+    keys = ("first_vs_two_mag", "first_vs_two_phase_deg", "last_vs_first_mag",
+            "last_vs_first_phase_deg")  # fmt: skip
+    worst = {k: max(abs(r[k]) for r in rows) for k in keys}
     print("RESULT " + " ".join(f"{k}={v:.3g}" for k, v in worst.items()))
     if args.out:
         with open(args.out, "w", newline="") as f:

@@ -123,10 +123,13 @@ def test_reduced_model_lift_error_is_within_glovers_bound_in_time(identified):
 
 
 def test_full_order_reduction_is_the_balanced_realisation_of_a_badly_scaled_model():
-    """At the model's own order reduce_model returns the balanced realisation: the same
-    transfer function (to 1e-9), equal diagonal Gramians (the Hankel singular values, to
-    1e-8 relative) and a C of the scale of B, whatever the scaling of the identified states (a
-    state scaled by 1e6 gave the servo's Riccati solver an unsolvable problem)."""
+    """At the model's own order reduce_model returns the balanced realisation, whatever the
+    scaling of the identified states (a state scaled by 1e6 gave the servo's Riccati solver an
+    unsolvable problem): the same transfer function, equal diagonal Gramians (the Hankel
+    singular values) and so, from the two Lyapunov equations with Wc = Wo = diag(hsv),
+    ||B||_F^2 = -2 tr(A Sigma) = ||C||_F^2. Tolerances: round-off of the transformation and of
+    the Lyapunov solves on a system whose singular values span 1e5 (1e-9 on the response,
+    1e-8 on the Gramians and the norms)."""
     A, B, C = _random_stable()
     S = np.diag(np.logspace(0, 6, A.shape[0]))  # states of scales 1 ... 1e6
     As, Bs, Cs = np.linalg.solve(S, A @ S), np.linalg.solve(S, B), C @ S
@@ -143,5 +146,5 @@ def test_full_order_reduction_is_the_balanced_realisation_of_a_badly_scaled_mode
     hsv = hankel_singular_values(A, B, C)
     np.testing.assert_allclose(np.diag(Wc), hsv, rtol=1e-8)
     np.testing.assert_allclose(Wc, Wo, atol=1e-8 * hsv[0])
-    assert np.linalg.norm(bal.C) < 10 * np.linalg.norm(B) + 10
+    assert np.linalg.norm(bal.C) == pytest.approx(np.linalg.norm(bal.B), rel=1e-8)
     assert "balanced realisation" in bal.order_reason
