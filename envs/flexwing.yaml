@@ -9,6 +9,7 @@ dependencies:
   - scipy>=1.11
   - numba>=0.59
   - python-control>=0.10.1
+  - slycot>=0.6
   - xarray>=2024.1
   - netcdf4>=1.6
   - matplotlib-base>=3.8

@@ -159,3 +159,99 @@ def test_commanded_input_integrates_held_accelerations_exactly():
         maneuver_from_dict({"kind": "commanded"})
     with pytest.raises(ValueError, match="unknown key"):
         maneuver_from_dict({"kind": "commanded", "sample_time": 0.1, "w": 1})
+
+
+# --------------------------------------------------------------------------- H-infinity
+HINF = dict(w_max=0.0035, cl_scale=0.0032)
+
+
+@pytest.fixture(scope="module")
+def hinf(models):
+    """These models' transients are faster and larger than the DNS-identified ones: with the
+    default control weight the phase margin at the mode-2 input is 42 deg, with twice it 51."""
+    return fc.design_hinf(fc.combine(models), dt=DT, control_weight=2.0, **HINF)
+
+
+def test_hinf_servo_passes_the_design_checks(hinf):
+    """Stable, disk margins >= 6 dB and 45 deg at every plant input, ||S||inf <= 2 and a
+    bandwidth within the limits, all on the full sampled plant (the design plant was
+    truncated)."""
+    c = fc.design_checks(hinf)
+    assert c["stable"]
+    assert c["disk_gain_margin_db_min"] >= 6.0
+    assert c["disk_phase_margin_deg_min"] >= 45.0
+    assert c["S_peak"] <= 2.0
+    assert 0.0 < c["bandwidth"] <= c["bandwidth_limit"]
+    assert np.isfinite(hinf.design["gamma"])
+    assert hinf.design["design_order"] < hinf.plant.nstates
+
+
+def test_hinf_integral_weight_removes_the_steady_error_of_a_mismatched_plant(models, hinf):
+    """W1 = (s/2 + wb)/(s + 1e-4 wb) asks |S(0)| <= gamma 1e-4: a plant with 20 % more
+    quasi-steady lift than designed for is still tracked to 1e-3 of the step."""
+    wrong = [replace(m, C_W=1.2 * m.C_W) for m in models]
+    detuned = fc.Servo(ss=hinf.ss, plant=fc.sampled_plant(wrong, DT), dt=DT, inputs=hinf.inputs)
+    r = np.full(2000, 0.0032)
+    for s in (hinf, detuned):
+        cl, w_ddot = fc.simulate_loop(s, r)
+        assert abs(cl[-1] / r[-1] - 1.0) < 1e-3
+        # the actuator law keeps the commanded accelerations near the design's scale
+        assert np.abs(w_ddot).max() < 3 * 0.003
+
+
+def test_hinf_sensitivity_is_one_at_a_single_actuators_rhp_zero(models):
+    """The interpolation constraint for the H-infinity design too (a test of the toolchain):
+    mode 1 alone has an RHP zero z, |S(z)| = 1 to 1e-6, and the achieved bandwidth stays
+    below z/2 when the weight asks for less."""
+    z = fc.control_facts(models[0])["rhp_zero_values"][0].real
+    single = fc.design_hinf(fc.combine(models), dt=DT, inputs=["mode1"], bandwidth=0.3 * z,
+                            **HINF)  # fmt: skip
+    c = fc.design_checks(single)
+    assert c["stable"] and c["rhp_zeros_z"].size == 1
+    assert c["S_at_rhp_zeros"][0] == pytest.approx(1.0, abs=1e-6)
+    assert c["bandwidth_limit"] == pytest.approx(c["rhp_zeros_s"][0].real / 2, rel=1e-9)
+    assert c["bandwidth"] <= c["bandwidth_limit"]
+
+
+def test_the_campaigns_hinf_servo_passes_the_design_checks():
+    """The default config's H-infinity design on the committed reduced models (DNS-identified):
+    the same acceptance as the LQG servo's."""
+    cfg = load_campaign()["control"]
+    models = rom.combine([rom.load_model(DATA / f"mode{k}_reduced.nc") for k in (1, 2, 3)])
+    servo = fc.design_hinf(models, dt=cfg["sample_time"], w_max=cfg["w_max"],
+                           cl_scale=cfg["cl_step"], **cfg["hinf"])  # fmt: skip
+    c = fc.design_checks(servo)
+    assert c["stable"]
+    assert c["disk_gain_margin_db_min"] >= 6.0
+    assert c["disk_phase_margin_deg_min"] >= 45.0
+    assert c["S_peak"] <= 2.0
+    assert c["bandwidth"] <= c["bandwidth_limit"]
+    assert servo.design["gamma"] < 1.0  # the weights' specification met on the design plant
+
+
+def test_the_hinf_controller_file_runs_the_designed_loop(models, hinf, tmp_path):
+    """The file's arrays and recorded state labels rebuild the same loop (the actuator's W and
+    W_dot merged with the plant's, as closed_loop does for the LQG servo)."""
+    ctrl = load_discrete(save_discrete(fc.to_discrete(hinf), tmp_path / "hinf.nc"))
+    r = np.where(np.arange(300) >= 20, 0.0032, 0.0)
+    cl_ref, u_ref = fc.simulate_loop(hinf, r)
+    P = hinf.plant
+    A, B, C = (np.asarray(M) for M in (P.A, P.B, P.C))
+    x, y_prev = np.zeros(A.shape[0]), 0.0
+    cl, u = np.empty(r.size), np.empty((3, r.size))
+    for k, rk in enumerate(r):
+        cl[k] = (C @ x).item()
+        u[:, k] = ctrl.step([rk, y_prev])
+        x, y_prev = A @ x + B @ u[:, k], cl[k]
+    np.testing.assert_allclose(cl, cl_ref, atol=1e-12 * np.abs(cl_ref).max(), rtol=1e-9)
+    np.testing.assert_allclose(u, u_ref, atol=1e-9 * np.abs(u_ref).max(), rtol=1e-9)
+    back = fc.servo_from(ctrl, fc.combine(models))
+    assert back.design["kind"] == "hinf_mixsyn"
+    np.testing.assert_allclose(fc.simulate_loop(back, r)[0], cl_ref, rtol=1e-9, atol=1e-15)
+
+
+def test_hinf_rejects_impossible_weights(models):
+    with pytest.raises(ValueError, match="bandwidth"):
+        fc.design_hinf(fc.combine(models), dt=DT, bandwidth=-1.0, **HINF)
+    with pytest.raises(ValueError, match="s_peak"):
+        fc.design_hinf(fc.combine(models), dt=DT, s_peak=0.9, **HINF)

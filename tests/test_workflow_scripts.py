@@ -234,41 +234,54 @@ def _loop_run(servo, task_ref, dt_out=0.01, d=None):
 
 
 def test_servo_and_control_summary_scripts(tmp_path):
+    """Both controllers designed by the `servo` rule's script, their loops run on the models
+    (as stand-ins for the DNS runs) in the workflow's file layout, and the summary's rows."""
+    import shutil
+
     from conftest import load_campaign
 
     from flexwing import control as fc
-    from flexwing.cases import control_inputs
+    from flexwing.cases import CONTROL_TASKS, CONTROLLERS, control_inputs
+    from flexwing.discrete import load_discrete
 
     cfg = load_campaign()
     c = {**cfg["control"], "inputs": control_inputs(cfg)}
-    models = [
-        str(ROOT / "tests" / "data" / "default_M0.2" / f"mode{k}_reduced.nc") for k in (1, 2, 3)
-    ]
-    out = SimpleNamespace(controller=str(tmp_path / "servo.nc"), checks=str(tmp_path / "c.yaml"))
-    script("servo").main(mock(tmp_path, output=out, params={"control": c}, models=models))
-    checks = yaml.safe_load(open(out.checks))
-    assert checks["stable"] and checks["design"]["inputs"] == ["mode1", "mode2", "mode3"]
-    from flexwing.discrete import load_discrete
-
-    servo = fc.servo_from(
-        load_discrete(out.controller), rom.combine([rom.load_model(p) for p in models])
-    )
-    runs = []
+    ctrl_dir, dns_dir = tmp_path / "control" / "M0.2", tmp_path / "dns" / "M0.2"
+    ctrl_dir.mkdir(parents=True)
+    models = []
+    for k in (1, 2, 3):
+        models.append(str(ctrl_dir / f"mode{k}_reduced.nc"))
+        shutil.copy(ROOT / "tests" / "data" / "default_M0.2" / f"mode{k}_reduced.nc", models[-1])
+    combined = rom.combine([rom.load_model(p) for p in models])
     k = np.arange(301)
     refs = {
         "tracking_step": np.where(k >= 20, c["cl_step"], 0.0),
         "tracking_multisine": c["cl_step"] * np.sin(0.5 * 0.05 * k),
+        "gust": np.zeros(k.size),
     }
     # the gust: its open-loop lift d (a 1 - cos bump) as the output disturbance
     d = np.where((k > 100) & (k < 220), 0.5 * 0.03 * (1 - np.cos(2 * np.pi * (k - 100) / 120)), 0)
-    refs["gust"] = np.zeros(k.size)
-    for task, ref in refs.items():
-        path = tmp_path / f"{task}.nc"
-        _loop_run(servo, ref, d=d if task == "gust" else None).to_netcdf(path)
-        runs.append(str(path))
+    controllers, checks, runs = [], [], []
+    for name in CONTROLLERS:
+        out = SimpleNamespace(controller=str(ctrl_dir / f"{name}.nc"),
+                              checks=str(ctrl_dir / f"{name}_checks.yaml"))  # fmt: skip
+        job = mock(tmp_path, output=out, params={"control": c}, models=models)
+        job.wildcards.controller = name
+        script("servo").main(job)
+        got = yaml.safe_load(open(out.checks))
+        assert got["stable"] and got["design"]["inputs"] == ["mode1", "mode2", "mode3"]
+        assert got["design"]["kind"] == {"lqg": "lqg_servo", "hinf": "hinf_mixsyn"}[name]
+        controllers.append(out.controller)
+        checks.append(out.checks)
+        servo = fc.servo_from(load_discrete(out.controller), combined)
+        (dns_dir / "closed_loop" / name).mkdir(parents=True)
+        for task in CONTROL_TASKS:
+            path = dns_dir / "closed_loop" / name / f"{task}.nc"
+            _loop_run(servo, refs[task], d=d if task == "gust" else None).to_netcdf(path)
+            runs.append(str(path))
     gust_open = _loop_run(servo, np.zeros(k.size))
     gust_open["cl"] = ("time", np.repeat(d, 5)[: gust_open.sizes["time"]])
-    gust_open.to_netcdf(tmp_path / "gust_open.nc")
+    gust_open.to_netcdf(dns_dir / "gust_open.nc")
     summ = SimpleNamespace(
         table=str(tmp_path / "control_summary.csv"),
         png=str(tmp_path / "cl.png"),
@@ -276,21 +289,23 @@ def test_servo_and_control_summary_scripts(tmp_path):
     )
     script("control_summary").main(
         mock(tmp_path, output=summ, params={"control": c, "dpi": 50},
-             controller=[out.controller], checks=[out.checks], runs=runs, models=models,
-             gust_open=[str(tmp_path / "gust_open.nc")])
+             controller=controllers, checks=checks, runs=runs, models=models,
+             gust_open=[str(dns_dir / "gust_open.nc")])
     )  # fmt: skip
     table = pd.read_csv(summ.table)
-    assert list(table["task"]) == ["tracking_step", "tracking_multisine", "gust"]
+    assert list(table["task"]) == list(CONTROL_TASKS) * len(CONTROLLERS)
+    assert list(table["controller"]) == [n for n in CONTROLLERS for _ in CONTROL_TASKS]
     required = {"task", "controller", "dns_vs_rom_nrmse_cl", "steady_error", "peak_reduction",
-                "rms_reduction"}  # fmt: skip
+                "rms_reduction", "bandwidth", "bandwidth_limit"}  # fmt: skip
     assert required <= set(table.columns)
     assert (table["dns_vs_rom_nrmse_cl"] < 1e-9).all()  # the run is the model's own loop
-    assert table.loc[0, "steady_error"] < 0.02
-    gust = table.loc[2]
-    # DNS and model loops are the same here, so their reductions agree, and the loop removes
-    # much of a disturbance that lasts ~6 c/U (within its bandwidth)
-    assert gust["peak_reduction"] == pytest.approx(gust["peak_reduction_rom"], abs=1e-9)
-    assert gust["peak_reduction"] > 0.5 and gust["rms_reduction"] > 0.5
+    for _, row in table[table["task"] == "tracking_step"].iterrows():
+        assert row["steady_error"] < 0.02, row["controller"]
+    for _, gust in table[table["task"] == "gust"].iterrows():
+        # DNS and model loops are the same here, so their reductions agree, and the loop
+        # removes much of a disturbance that lasts ~6 c/U (within its bandwidth)
+        assert gust["peak_reduction"] == pytest.approx(gust["peak_reduction_rom"], abs=1e-9)
+        assert gust["peak_reduction"] > 0.5 and gust["rms_reduction"] > 0.5, gust["controller"]
     assert Path(summ.png).stat().st_size > 10_000
 
 

@@ -256,6 +256,8 @@ def maneuver_case(config: Mapping, mach: str | float, name: str) -> dict:
 # ---- closed-loop control (target `control`)
 
 CONTROL_TASKS = ("tracking_step", "tracking_multisine", "gust")
+#: the lift servos of the control tasks: flexwing.control.design_servo and design_hinf
+CONTROLLERS = ("lqg", "hinf")
 
 
 def control_inputs(config: Mapping) -> list[str]:

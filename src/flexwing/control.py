@@ -9,6 +9,7 @@ steady one); even modes: a small instantaneous response that acts like a time de
 from __future__ import annotations
 
 import json
+import warnings
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 
@@ -27,6 +28,7 @@ __all__ = [
     "closed_loop",
     "control_facts",
     "design_checks",
+    "design_hinf",
     "design_servo",
     "loop_comparison",
     "loop_metrics",
@@ -209,7 +211,7 @@ def design_servo(
     Q[n, n] = 1.0 / cl_scale**2
     Q[n + 1, n + 1] = 1.0 / (cl_scale * integral_time) ** 2
     R = np.eye(m) / w_ddot_max**2
-    K, _, cl_poles = control.dlqr(Aa, Ba, Q, R)
+    K, _, cl_poles = control.dlqr(Aa, Ba, Q, R, method="scipy")
     K = np.asarray(K, float)
     # steady deflections per unit lift: least weighted deflection with sum C_W,k W_k = 1
     C_W = np.array([mm.C_W for mm in models])
@@ -268,6 +270,119 @@ def design_servo(
         "estimator_poles_max_abs": float(np.max(np.abs(np.linalg.eigvals(Phz - Phz @ M_cur @ Hm)))),
     }
     return Servo(ss=ctrl, plant=P, dt=dt, inputs=labels, design=design)
+
+
+def _kinematic_controller(K: control.StateSpace, labels, *, dt, w_max, cl_scale, omega_a, zeta_a):
+    """The discrete controller file's form of a continuous command law: e = (r - C_L_prev) /
+    cl_scale drives K (Tustin at ``dt``), whose outputs are the commanded deflections W_cmd /
+    w_max; an actuator law W_ddot = omega_a^2 (W_cmd - W) - 2 zeta_a omega_a W_dot turns them
+    into the held accelerations, and the controller integrates W and W_dot from them exactly
+    (as the DNS does). States: K's, then W_<label> and W_dot_<label> (the plant's labels, which
+    :func:`closed_loop` merges with the plant's)."""
+    Kd = control.c2d(K, dt, method="tustin")
+    Ak, Bk, Ck, Dk = (np.asarray(M, float) for M in (Kd.A, Kd.B, Kd.C, Kd.D))
+    nk, m = Ak.shape[0], len(labels)
+    ns = nk + 2 * m
+
+    def update(s, r, z):
+        xk, W, Wd = s[:nk], s[nk : nk + m], s[nk + m :]
+        e = (r - z) / cl_scale
+        u = omega_a**2 * (w_max * (Ck @ xk + Dk[:, 0] * e) - W) - 2.0 * zeta_a * omega_a * Wd
+        x_next = np.concatenate([Ak @ xk + Bk[:, 0] * e, W + dt * (Wd + 0.5 * dt * u), Wd + dt * u])
+        return x_next, u
+
+    Ac, Bc = np.zeros((ns, ns)), np.zeros((ns, 2))
+    Cc, Dc = np.zeros((m, ns)), np.zeros((m, 2))
+    for i in range(ns):
+        Ac[:, i], Cc[:, i] = update(np.eye(ns)[i], 0.0, 0.0)
+    for j, (r, z) in enumerate(((1.0, 0.0), (0.0, 1.0))):
+        Bc[:, j], Dc[:, j] = update(np.zeros(ns), r, z)
+    return control.StateSpace(
+        Ac, Bc, Cc, Dc, dt,
+        inputs=["r", "C_L_prev"], outputs=[f"W_ddot_{k}" for k in labels],
+        states=[f"k{i + 1}" for i in range(nk)] + [f"W_{k}" for k in labels]
+        + [f"W_dot_{k}" for k in labels],
+    )  # fmt: skip
+
+
+def design_hinf(
+    model: PulseModel | Rom,
+    *,
+    dt: float,
+    inputs: Sequence[str] | None = None,
+    w_max: float,
+    cl_scale: float,
+    bandwidth: float = 1.0,
+    s_peak: float = 2.0,
+    control_weight: float = 1.0,
+    t_omega: float = 10.0,
+    actuator_omega: float = 1.5,
+    actuator_damping: float = 0.7,
+    design_order: int = 10,
+) -> Servo:
+    """Mixed-sensitivity H-infinity lift servo (python-control ``mixsyn``, slycot's SB10AD)
+    with the given inputs (all of the model's by default) as actuators.
+
+    The eq. 5 plant has a double integrator per input (W_ddot -> W), which no H-infinity
+    synthesis of the standard problem accepts (the integrators are not reachable from the
+    exogenous input). The design plant therefore commands deflections: an actuator law
+    W_ddot = omega_a^2 (W_cmd - W) - 2 zeta_a omega_a W_dot (``actuator_omega``,
+    ``actuator_damping``) closes the integrators, scaled by ``w_max`` (input) and ``cl_scale``
+    (output), balanced-truncated to ``design_order`` states (python-control ``balred``), with
+    the loop's delay (the zero-order hold's half sample and the one-sample measurement delay,
+    1.5 dt) as a first-order Pade factor. Weights: W1 = (s / s_peak + bandwidth) / (s +
+    1e-4 bandwidth) on S (integral-like action below ``bandwidth``, ||S|| <= about s_peak),
+    ``control_weight`` on K S (the deflection commands per unit lift error, in w_max per
+    cl_scale), W3 = (s / t_omega + 1 / s_peak) / (s / (50 t_omega) + 1) on T (roll-off above
+    ``t_omega``, where the models were not validated). The continuous controller is sampled
+    by Tustin's rule and run with the actuator law inside the controller
+    (:func:`_kinematic_controller`); the design checks use the full sampled plant.
+    """
+    models = _models_of(model, inputs)
+    labels = [m.input for m in models]
+    pos = dict(dt=dt, w_max=w_max, cl_scale=cl_scale, bandwidth=bandwidth, s_peak=s_peak,
+               control_weight=control_weight, t_omega=t_omega, actuator_omega=actuator_omega,
+               actuator_damping=actuator_damping)  # fmt: skip
+    bad = [k for k, v in pos.items() if not v > 0]
+    if bad:
+        raise ValueError(f"design_hinf: {', '.join(bad)} must be > 0")
+    if s_peak <= 1.0:
+        raise ValueError(f"design_hinf: s_peak must be > 1, got {s_peak}")
+    sys = combine(models).ss
+    st = list(sys.state_labels)
+    n, m = sys.nstates, len(labels)
+    A, B, C = (np.asarray(M, float) for M in (sys.A, sys.B, sys.C))
+    F = np.zeros((m, n))
+    F[range(m), [st.index(f"W_{k}") for k in labels]] = -(actuator_omega**2)
+    F[range(m), [st.index(f"W_dot_{k}") for k in labels]] = -2.0 * actuator_damping * actuator_omega
+    G = control.StateSpace(A + B @ F, B * actuator_omega**2 * w_max / cl_scale, C, 0.0)
+    if design_order < n:
+        with warnings.catch_warnings():  # an order above the minimal one is lowered to it
+            warnings.filterwarnings("ignore", r"(?s).*order of a minimal realization")
+            G = control.balred(G, int(design_order), method="truncate")
+    order = int(G.nstates)
+    tau = 1.5 * dt
+    Gd = control.series(G, control.ss(control.tf([-tau / 2, 1.0], [tau / 2, 1.0])))
+    s = control.tf("s")
+    W1 = control.ss((s / s_peak + bandwidth) / (s + 1e-4 * bandwidth))
+    W2 = control.ss([], [], [], control_weight * np.eye(m))
+    W3 = control.ss((s / t_omega + 1.0 / s_peak) / (s / (50.0 * t_omega) + 1.0))
+    with warnings.catch_warnings():  # python-control's own augw still calls connect()
+        warnings.filterwarnings("ignore", "connect\\(\\) is deprecated", FutureWarning)
+        K, _, (gamma, _) = control.mixsyn(Gd, W1, W2, W3)
+    ctrl = _kinematic_controller(K, labels, dt=dt, w_max=w_max, cl_scale=cl_scale,
+                                 omega_a=actuator_omega, zeta_a=actuator_damping)  # fmt: skip
+    design = {
+        "kind": "hinf_mixsyn",
+        "inputs": labels,
+        **pos,
+        "design_order": order,
+        "delay": tau,
+        "gamma": float(gamma),
+        "controller_order": int(K.nstates),
+        "states": list(ctrl.state_labels),
+    }
+    return Servo(ss=ctrl, plant=sampled_plant(models, dt), dt=dt, inputs=labels, design=design)
 
 
 def _delayed_plant(plant: control.StateSpace) -> control.StateSpace:
@@ -362,9 +477,10 @@ def design_checks(servo: Servo) -> dict:
     with the other inputs' loops closed, and at the output; the peak of the output sensitivity
     S = 1/(1 + L_o) on the unit circle; |S| at the non-minimum-phase zeros common to all of
     the sampled plant's channels (1 for any stabilising controller: the interpolation
-    constraint). Disk margins rather than classical ones: with several actuators the loop at
-    one input has open-loop poles outside the unit circle (the other loops' integral action),
-    where crossing-based margins mislead."""
+    constraint); the bandwidth (|S| first at 1/sqrt(2)) and its limit from the common RHP
+    zeros and the loop's delay. Disk margins rather than classical ones: with several
+    actuators the loop at one input has open-loop poles outside the unit circle (the other
+    loops' integral action), where crossing-based margins mislead."""
     cl = closed_loop(servo)
     rho = float(np.max(np.abs(np.linalg.eigvals(np.asarray(cl.A, float)))))
     out = {"closed_loop_spectral_radius": rho, "stable": rho < 1.0}
@@ -385,6 +501,15 @@ def design_checks(servo: Servo) -> dict:
     out["rhp_zeros_z"] = zs
     out["rhp_zeros_s"] = np.log(zs.astype(complex)) / servo.dt if zs.size else zs
     out["S_at_rhp_zeros"] = np.abs(1.0 / (1.0 + _eval(Lo, zs))) if zs.size else np.zeros(0)
+    # bandwidth: where |S| first reaches 1/sqrt(2) from below, against the limits of
+    # Skogestad & Postlethwaite ch. 5: |z|/2 for a real RHP zero z (the slowest common one)
+    # and 1/tau for the loop's delay (the hold's half sample and the measurement's sample)
+    up = np.nonzero(np.abs(S) >= 1.0 / np.sqrt(2.0))[0]
+    out["bandwidth"] = float(w[up[0]]) if up.size else float(w[-1])
+    limits = [1.0 / (1.5 * servo.dt)]
+    if zs.size:
+        limits.append(float(np.min(np.abs(out["rhp_zeros_s"]))) / 2.0)
+    out["bandwidth_limit"] = min(limits)
     return out
 
 
@@ -438,13 +563,16 @@ def servo_from(ctrl: DiscreteLTI, model: PulseModel | Rom) -> Servo:
     labels = [o.removeprefix("W_ddot_") for o in ctrl.outputs]
     models = _models_of(model, labels)
     m, ns = len(labels), ctrl.A.shape[0]
-    states = (  # the layout of design_servo's controller
-        [f"xhat{i + 1}" for i in range(ns - 2 * m - 2)] + ["C_L_prev_hat"]
-        + [f"W_{k}" for k in labels] + [f"W_dot_{k}" for k in labels] + ["integral"]
-    )  # fmt: skip
+    design = {k[7:]: v for k, v in ctrl.attrs.items() if k.startswith("design_")}
+    if "states" in design:  # recorded by the design (design_hinf)
+        states = json.loads(design["states"])
+    else:  # the layout of design_servo's controller
+        states = (
+            [f"xhat{i + 1}" for i in range(ns - 2 * m - 2)] + ["C_L_prev_hat"]
+            + [f"W_{k}" for k in labels] + [f"W_dot_{k}" for k in labels] + ["integral"]
+        )  # fmt: skip
     ss = control.StateSpace(ctrl.A, ctrl.B, ctrl.C, ctrl.D, ctrl.dt,
                             inputs=ctrl.inputs, outputs=ctrl.outputs, states=states)  # fmt: skip
-    design = {k[7:]: v for k, v in ctrl.attrs.items() if k.startswith("design_")}
     return Servo(ss=ss, plant=sampled_plant(models, ctrl.dt), dt=ctrl.dt, inputs=labels,
                  design=design)  # fmt: skip
 

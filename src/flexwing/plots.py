@@ -490,12 +490,19 @@ def thickness_trend_figure(table):
     return fig
 
 
-def closed_loop_figure(comparisons: Mapping[str, xr.Dataset], sensitivity: Mapping):
+def closed_loop_figure(
+    comparisons: Mapping[str, xr.Dataset],
+    sensitivity: Mapping,
+    extra: Mapping[str, Mapping[str, xr.Dataset]] | None = None,
+    label: str = "",
+):
     """Closed-loop lift tracking: per task (column) the reference, model-loop and DNS-loop
     lift (top) and the deflections W_k of the commanded modes (bottom, DNS solid, model
     dashed); last column the output sensitivity |S| of each design given in ``sensitivity``
     (name -> (omega, |S|)) and, as vertical lines, the bandwidth limits z/2 of the RHP zeros
-    given as ``sensitivity["_limits"]`` (label -> frequency)."""
+    given as ``sensitivity["_limits"]`` (label -> frequency). ``extra`` (label -> {task:
+    comparison}) adds another controller's DNS-loop lift to the top panels; ``label`` names
+    the controller of ``comparisons`` in the legends."""
     tasks = list(comparisons)
     with paper_style():
         fig, axes = plt.subplots(2, len(tasks) + 1, figsize=(4.0 * (len(tasks) + 1), 5.6),
@@ -507,8 +514,14 @@ def closed_loop_figure(comparisons: Mapping[str, xr.Dataset], sensitivity: Mappi
             if "cl_open" in c:
                 ax.plot(t, c["cl_open"].values, color="0.55", lw=1.2, label="open loop (DNS)")
             ax.plot(t, c["r"].values, "k--", lw=1.0, label="reference")
-            ax.plot(t, c["cl_rom"].values, color="C0", lw=1.2, label="model loop")
-            ax.plot(t, c["cl_dns"].values, color="C3", lw=1.0, label="DNS loop")
+            tag = f", {label}" if label else ""
+            ax.plot(t, c["cl_rom"].values, color="C0", lw=1.2, label="model loop" + tag)
+            ax.plot(t, c["cl_dns"].values, color="C3", lw=1.0, label="DNS loop" + tag)
+            for k, (lab, other) in enumerate((extra or {}).items()):
+                if task in other:
+                    o = other[task]
+                    ax.plot(o["sample_time"].values, o["cl_dns"].values, color=f"C{4 + k}",
+                            lw=1.0, ls="-.", label=lab)  # fmt: skip
             ax.set_title(task.replace("_", " "))
             ax.set_ylabel(r"$C_L$")
             ax.legend(fontsize=7)

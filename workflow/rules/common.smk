@@ -31,6 +31,7 @@ wildcard_constraints:
     grid=labels.NAME_PATTERN,
     study=labels.NAME_PATTERN,
     task="|".join(cases.CONTROL_TASKS),
+    controller="|".join(cases.CONTROLLERS),
 
 
 DNS = "results/dns/M{mach}"
@@ -53,6 +54,7 @@ FIG_MACH = figure_mach(config)
 FIG_INPUTS = figure_inputs(config)
 DNS_RESOURCES = config["resources"]
 RIGID = [k for k in ("plunge", "pitch") if k in INPUTS]
+CONTROLLERS = list(config["control"]["controllers"])
 
 
 def figure_names():

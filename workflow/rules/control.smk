@@ -36,7 +36,8 @@ rule model_reduction:
         "../scripts/model_reduction.py"
 
 
-# Issue 21, parts 2-3: an LQG servo on the reduced models of control.inputs, its design checks,
+# Issue 21, parts 2-3: the lift servos of control.controllers (an LQG servo and a mixed-
+# sensitivity H-infinity one) on the reduced models of control.inputs, their design checks,
 # closed-loop DNS of each task (the DNS reads the controller file) and the summary against the
 # same loop on the models.
 
@@ -48,10 +49,10 @@ rule servo:
             input=cases.control_inputs(config),
         ),
     output:
-        controller="results/control/M{mach}/servo.nc",
-        checks="results/control/M{mach}/servo_checks.yaml",
+        controller="results/control/M{mach}/{controller}.nc",
+        checks="results/control/M{mach}/{controller}_checks.yaml",
     log:
-        f"{LOGS}/control/M{{mach}}/servo.log",
+        f"{LOGS}/control/M{{mach}}/{{controller}}.log",
     conda:
         "../../envs/flexwing.yaml"
     params:
@@ -63,17 +64,17 @@ rule servo:
 use rule pulse as closed_loop with:
     input:
         baseflow=f"{DNS}/baseflow.nc",
-        controller="results/control/M{mach}/servo.nc",
+        controller="results/control/M{mach}/{controller}.nc",
     output:
-        f"{DNS}/closed_loop/{{task}}.nc",
+        f"{DNS}/closed_loop/{{controller}}/{{task}}.nc",
     log:
-        f"{LOGS}/dns/M{{mach}}/closed_loop/{{task}}.log",
+        f"{LOGS}/dns/M{{mach}}/closed_loop/{{controller}}/{{task}}.log",
     benchmark:
-        f"{BENCH}/dns/M{{mach}}/closed_loop/{{task}}.tsv"
+        f"{BENCH}/dns/M{{mach}}/closed_loop/{{controller}}/{{task}}.tsv"
     params:
         runner="closed_loop",
         case=dns_case("closed_loop"),
-        checkpoint=f"{CKPT}/M{{mach}}/closed_loop/{{task}}.npz",
+        checkpoint=f"{CKPT}/M{{mach}}/closed_loop/{{controller}}/{{task}}.npz",
 
 
 use rule pulse as gust_open with:
@@ -91,10 +92,21 @@ use rule pulse as gust_open with:
 
 rule control_summary:
     input:
-        controller=expand("results/control/M{mach}/servo.nc", mach=MACHS),
-        checks=expand("results/control/M{mach}/servo_checks.yaml", mach=MACHS),
+        controller=expand(
+            "results/control/M{mach}/{controller}.nc",
+            mach=MACHS,
+            controller=CONTROLLERS,
+        ),
+        checks=expand(
+            "results/control/M{mach}/{controller}_checks.yaml",
+            mach=MACHS,
+            controller=CONTROLLERS,
+        ),
         runs=expand(
-            f"{DNS}/closed_loop/{{task}}.nc", mach=MACHS, task=cases.CONTROL_TASKS
+            f"{DNS}/closed_loop/{{controller}}/{{task}}.nc",
+            mach=MACHS,
+            controller=CONTROLLERS,
+            task=cases.CONTROL_TASKS,
         ),
         gust_open=expand(f"{DNS}/gust_open.nc", mach=MACHS),
         models=expand(

@@ -324,11 +324,12 @@ properties:
 
   control:
     description: >
-      Lift feedback (target `control`, issue 21): an LQG servo with integral action designed on
-      the reduced models (flexwing.control.design_servo), its design checks, and closed-loop
-      DNS and model runs of each task. Bryson weights: 1/w_max^2 on each W, 1/w_ddot_max^2 on
-      each W_ddot, 1/cl_step^2 on the tracking error and 1/(cl_step integral_time)^2 on its
-      integral.
+      Lift feedback (target `control`, issue 21): the servos of `controllers` (an LQG servo
+      with integral action, flexwing.control.design_servo, and a mixed-sensitivity
+      H-infinity one, design_hinf) designed on the reduced models, their design checks, and
+      closed-loop DNS and model runs of each task. LQG Bryson weights: 1/w_max^2 on each W,
+      1/w_ddot_max^2 on each W_ddot, 1/cl_step^2 on the tracking error and
+      1/(cl_step integral_time)^2 on its integral.
     type: object
     additionalProperties: false
     default: {}
@@ -369,6 +370,34 @@ properties:
           length: {$ref: "#/$defs/positive", default: 6.0}
           x_start: {type: number, default: -12.0}
           t_end: {$ref: "#/$defs/positive", default: 26.0}
+      controllers:
+        description: >
+          the designs run in closed loop, each on every task: lqg (the LQG servo above,
+          flexwing.control.design_servo) and hinf (a mixed-sensitivity H-infinity servo,
+          flexwing.control.design_hinf, python-control's mixsyn through slycot)
+        type: array
+        items: {enum: [lqg, hinf]}
+        minItems: 1
+        uniqueItems: true
+        default: [lqg, hinf]
+      hinf:
+        description: >
+          the H-infinity design (flexwing.control.design_hinf): weights W1 = (s / s_peak +
+          bandwidth) / (s + 1e-4 bandwidth) on S, control_weight on K S (deflection commands in
+          w_max per cl_step of lift error), a roll-off of T above t_omega; the design plant
+          commands deflections through the actuator law W_ddot = actuator_omega^2 (W_cmd - W) -
+          2 actuator_damping actuator_omega W_dot, balanced-truncated to design_order states
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          bandwidth: {$ref: "#/$defs/positive", default: 1.0, description: "frequency below which W1 asks |S| < 1 (c/U)^-1"}
+          s_peak: {type: number, exclusiveMinimum: 1.0, default: 2.0, description: "the high-frequency bound W1 and W3 put on |S| and |T|"}
+          control_weight: {$ref: "#/$defs/positive", default: 1.0, description: "weight on K S (scaled deflection command per scaled lift error)"}
+          t_omega: {$ref: "#/$defs/positive", default: 10.0, description: "roll-off frequency of the T weight (c/U)^-1"}
+          actuator_omega: {$ref: "#/$defs/positive", default: 1.5, description: "natural frequency of the actuator law (c/U)^-1; sets the accelerations"}
+          actuator_damping: {$ref: "#/$defs/positive", default: 0.7, description: "damping ratio of the actuator law"}
+          design_order: {type: integer, minimum: 1, default: 10, description: "states of the balanced-truncated design plant (the checks use the full one)"}
       tracking_max: {$ref: "#/$defs/positive", default: 0.02, description: "acceptance: steady tracking error (fraction of the step)"}
       nrmse_max: {$ref: "#/$defs/positive", default: 0.10, description: "acceptance: NRMSE of tracking and of DNS against the model's closed loop"}
 

@@ -1,6 +1,9 @@
 """Rule `control_summary`: every closed-loop DNS beside the same loop on the models
-(flexwing.control.loop_comparison), one row per task of control_summary.csv, and the figure
-(lift, deflections, output sensitivity against the RHP-zero limit of a single-mode design)."""
+(flexwing.control.loop_comparison), one row per controller and task of control_summary.csv,
+and the figure (the first controller's lift and deflections, the others' DNS lift beside it,
+the output sensitivity of each design against the RHP-zero limit of a single-mode design)."""
+
+from pathlib import Path
 
 import numpy as np
 import pandas as pd
@@ -11,48 +14,66 @@ from _common import logged, save_figure, save_table
 from flexwing import control, plots, rom
 from flexwing.discrete import load_discrete
 
+#: the controllers' names in the figure
+NAMES = {"lqg": "LQG servo", "hinf": "H-infinity servo"}
+#: design checks copied into every row of their controller
+CHECKS = ("disk_gain_margin_db_min", "disk_phase_margin_deg_min", "S_peak", "bandwidth",
+          "bandwidth_limit")  # fmt: skip
+
+
+def _row(task: str, name: str, servo, cmp, checks: dict, c: dict, mach: float) -> dict:
+    m = control.loop_metrics(cmp)
+    row = {"task": task, "controller": name, "mach": mach, "inputs": "+".join(servo.inputs), **m}
+    if task != "tracking_step":  # a steady error is the step's number only
+        row["steady_error"] = np.nan
+    close = m["dns_vs_rom_nrmse_cl"] <= c["nrmse_max"]
+    if task == "tracking_step":
+        row["pass"] = bool(m["steady_error"] < c["tracking_max"] and close)
+    elif task == "gust":  # at least half the open-loop disturbance removed
+        row["pass"] = bool(m["peak_reduction"] >= 0.5 and m["rms_reduction"] >= 0.5 and close)
+    else:
+        row["pass"] = bool(m["tracking_nrmse_dns"] <= c["nrmse_max"] and close)
+    row.update({k: checks.get(k, np.nan) for k in CHECKS})
+    return row
+
 
 def main(snakemake):
     with logged(snakemake.log[0]):
         c = snakemake.params.control
-        models = rom.combine([rom.load_model(p) for p in snakemake.input.models])
-        rows, cmps, sens = [], {}, {}
-        w = np.logspace(-2, np.log10(np.pi / c["sample_time"]) - 1e-9, 400)
-        for ctrl_path, checks_path in zip(
-            snakemake.input.controller, snakemake.input.checks, strict=True
-        ):
-            servo = control.servo_from(load_discrete(ctrl_path), models)
-            checks = yaml.safe_load(open(checks_path))
-            sens[f"LQG servo, {'+'.join(servo.inputs)}"] = (w, control.sensitivity(servo, w))
-        with xr.open_dataset(snakemake.input.gust_open[0]) as ds:
-            gust_open = ds.load()
-        for path in snakemake.input.runs:
+        inp = snakemake.input
+        # every file by its Mach directory: results/control/M<mach>/..., results/dns/M<mach>/...
+        models = {}
+        for p in inp.models:
+            models.setdefault(Path(p).parent.name, []).append(rom.load_model(p))
+        models = {k: rom.combine(v) for k, v in models.items()}
+        servos, checks = {}, {}
+        for ctrl_path, checks_path in zip(inp.controller, inp.checks, strict=True):
+            key = (Path(ctrl_path).parent.name, Path(ctrl_path).stem)
+            servos[key] = control.servo_from(load_discrete(ctrl_path), models[key[0]])
+            checks[key] = yaml.safe_load(open(checks_path))
+        gusts = {}
+        for p in inp.gust_open:
+            with xr.open_dataset(p) as ds:
+                gusts[Path(p).parent.name] = ds.load()
+        rows, cmps = [], {}
+        for path in inp.runs:
+            path = Path(path)
+            task, name, mach_dir = path.stem, path.parent.name, path.parents[2].name
             with xr.open_dataset(path) as ds:
                 run = ds.load()
-            task = str(path).rsplit("/", 1)[-1].removesuffix(".nc")
-            cmp = control.loop_comparison(run, servo, gust_open if task == "gust" else None)
-            cmps[task] = cmp
-            m = control.loop_metrics(cmp)
-            row = {"task": task, "controller": "lqg_servo", "mach": float(run.attrs["mach"]),
-                   "inputs": "+".join(servo.inputs), **m}  # fmt: skip
-            if task != "tracking_step":  # a steady error is the step's number only
-                row["steady_error"] = np.nan
-            close = m["dns_vs_rom_nrmse_cl"] <= c["nrmse_max"]
-            if task == "tracking_step":
-                row["pass"] = bool(m["steady_error"] < c["tracking_max"] and close)
-            elif task == "gust":  # at least half the open-loop disturbance removed
-                row["pass"] = bool(m["peak_reduction"] >= 0.5 and m["rms_reduction"] >= 0.5
-                                   and close)  # fmt: skip
-            else:
-                row["pass"] = bool(m["tracking_nrmse_dns"] <= c["nrmse_max"] and close)
-            rows.append(row)
-        for k in ("disk_gain_margin_db_min", "disk_phase_margin_deg_min", "S_peak"):
-            for row in rows:
-                row[k] = checks[k]
+            servo = servos[(mach_dir, name)]
+            cmp = control.loop_comparison(run, servo, gusts[mach_dir] if task == "gust" else None)
+            cmps.setdefault(NAMES[name], {})[task] = cmp
+            rows.append(_row(task, name, servo, cmp, checks[(mach_dir, name)], c,
+                             float(run.attrs["mach"])))  # fmt: skip
+        w = np.logspace(-2, np.log10(np.pi / c["sample_time"]) - 1e-9, 400)
+        sens = {f"{NAMES[name]}, {'+'.join(s.inputs)}": (w, control.sensitivity(s, w))
+                for (_, name), s in servos.items()}  # fmt: skip
         # a single-mode design for contrast: its |S| cannot beat the RHP zero z (|S(z)| = 1)
-        first = models.models[0]
+        both = next(iter(models.values()))
+        first = both.models[0]
         single = control.design_servo(
-            models, dt=c["sample_time"], inputs=[first.input], w_max=c["w_max"],
+            both, dt=c["sample_time"], inputs=[first.input], w_max=c["w_max"],
             w_ddot_max=c["w_ddot_max"], cl_scale=c["cl_step"],
             integral_time=c["integral_time"], noise_ratio=c["noise_ratio"],
         )  # fmt: skip
@@ -60,7 +81,10 @@ def main(snakemake):
         zs = control.control_facts(first)["rhp_zero_values"]
         sens["_limits"] = {f"z/2 ({first.input})": float(np.real(z)) / 2 for z in zs[:1]}
         save_table(snakemake, pd.DataFrame.from_records(rows))
-        save_figure(snakemake, plots.closed_loop_figure(cmps, sens))
+        main_name, *others = list(cmps)
+        extra = {f"DNS loop, {n}": cmps[n] for n in others}
+        fig = plots.closed_loop_figure(cmps[main_name], sens, extra=extra, label=main_name)
+        save_figure(snakemake, fig)
 
 
 if __name__ == "__main__":

@@ -1,6 +1,7 @@
-"""Rule `servo`: the LQG lift servo on the reduced models of control.inputs
-(flexwing.control.design_servo), written as a controller file for the closed-loop DNS, and its
-design checks (stability, disk margins, sensitivity peak, |S| at common RHP zeros)."""
+"""Rule `servo`: the lift servo named by the `controller` wildcard on the reduced models of
+control.inputs (lqg: flexwing.control.design_servo; hinf: design_hinf), written as a controller
+file for the closed-loop DNS, and its design checks (stability, disk margins, sensitivity
+peak, |S| at common RHP zeros, bandwidth against its limits)."""
 
 import yaml
 from _common import logged
@@ -11,15 +12,24 @@ from flexwing.ncio import atomic_path
 from flexwing.results import plain
 
 
+def design(kind: str, models, c: dict) -> control.Servo:
+    """The servo of one controller kind from the config's control section."""
+    common = dict(dt=c["sample_time"], inputs=c["inputs"], w_max=c["w_max"], cl_scale=c["cl_step"])
+    if kind == "lqg":
+        return control.design_servo(
+            models, **common, w_ddot_max=c["w_ddot_max"], integral_time=c["integral_time"],
+            noise_ratio=c["noise_ratio"],
+        )  # fmt: skip
+    if kind == "hinf":
+        return control.design_hinf(models, **common, **c["hinf"])
+    raise ValueError(f"unknown controller {kind!r}")
+
+
 def main(snakemake):
     with logged(snakemake.log[0]):
         c = snakemake.params.control
         models = rom.combine([rom.load_model(p) for p in snakemake.input.models])
-        servo = control.design_servo(
-            models, dt=c["sample_time"], inputs=c["inputs"], w_max=c["w_max"],
-            w_ddot_max=c["w_ddot_max"], cl_scale=c["cl_step"],
-            integral_time=c["integral_time"], noise_ratio=c["noise_ratio"],
-        )  # fmt: skip
+        servo = design(snakemake.wildcards.controller, models, c)
         checks = plain({**control.design_checks(servo), "design": servo.design})
         save_discrete(control.to_discrete(servo), snakemake.output.controller)
         with atomic_path(snakemake.output.checks) as tmp, open(tmp, "w") as fh:
