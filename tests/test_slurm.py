@@ -5,7 +5,9 @@ Start a one-node SLURM first (tests/slurm/start-local-slurm.sh, docs/cluster.md)
 `snakemake --workflow-profile workflow/profiles/slurm`: every job is submitted with sbatch and
 asks for its rule's threads and runtime; the pulse job is cancelled with scancel once it has
 written a checkpoint, Snakemake resubmits it (the profile's `retries`), the new job resumes from
-the checkpoint, and the lift equals a local run's.
+the checkpoint, and the lift equals a local run's. The job table is checked in `sacct` where
+the scheduler has an accounting database (the local one has; `-s` prints the table) and in the
+job-completion log where that is configured.
 """
 
 from __future__ import annotations
@@ -28,12 +30,17 @@ TARGET = "results/dns/M0.2/pulse/mode1.nc"
 # a pulse long enough (seconds) for scancel to land mid-run, checkpointed often
 LONG = ["--config", "solver={sponge_width: 2.5, checkpoint_minutes: 0.002}",
         "pulse={a: 100.0, t1: 0.05, t2: 0.06, t_end: 60.0, dt_output: 0.01}"]  # fmt: skip
-# no accounting database on the local scheduler: job states from squeue
+# job states from squeue even with an accounting database: sacct gives a cancelled job's state
+# as "CANCELLED by <uid>", which the executor plugin (2.8.0) does not match, so with its default
+# status command (sacct) it would wait for the cancelled pulse job forever
 SLURM_ARGS = [
     "--workflow-profile", str(ROOT / "workflow/profiles/slurm"),
     "--slurm-status-command", "squeue", "--slurm-no-account",
     "--slurm-init-seconds-before-status-checks", "2", "--slurm-keep-successful-logs",
 ]  # fmt: skip
+
+SACCT_TABLE = "JobID,JobName,State%14,Timelimit,AllocCPUS,Start,End,Elapsed"  # "CANCELLED by 0"
+SACCT_STEPS = "JobID,JobName,State,AllocCPUS,TotalCPU,MaxRSS,Elapsed"
 
 pytestmark = pytest.mark.slurm
 
@@ -61,6 +68,22 @@ def _jobcomp() -> str:
     return Path(loc.group(1)).read_text() if loc and Path(loc.group(1)).exists() else ""
 
 
+def _sacct(*args: str) -> subprocess.CompletedProcess:
+    return subprocess.run(["sacct", "-a", *args], capture_output=True, text=True)
+
+
+def _accounting() -> bool:
+    """Whether sacct answers from an accounting database (not 'accounting storage is disabled')."""
+    return bool(shutil.which("sacct")) and _sacct("-X", "-n", "-o", "JobID").returncode == 0
+
+
+def _sacct_jobs(since: str) -> dict[int, list[str]]:
+    """The allocations since `since`: job id -> [State, Timelimit, AllocCPUS]."""
+    out = _sacct("-X", "-P", "-n", "-S", since, "-o", "JobIDRaw,State,Timelimit,AllocCPUS")
+    rows = [ln.split("|") for ln in out.stdout.splitlines() if ln.strip()]
+    return {int(r[0]): r[1:] for r in rows if r[0].isdigit()}
+
+
 def test_tiny_dns_through_sbatch_resumes_after_scancel_and_equals_a_local_run(tmp_path):
     why = _scheduler()
     if why:
@@ -72,6 +95,9 @@ def test_tiny_dns_through_sbatch_resumes_after_scancel_and_equals_a_local_run(tm
 
     work = tmp_path / "slurm"
     before = set(re.findall(r"JobId=(\d+)", _jobcomp()))
+    accounting = _accounting()
+    since = time.strftime("%Y-%m-%dT%H:%M:%S", time.localtime(time.time() - 5))
+    before_acct = set(_sacct_jobs(since)) if accounting else set()
     proc = subprocess.Popen(_snakemake(work, *SLURM_ARGS), stdout=subprocess.PIPE,
                             stderr=subprocess.STDOUT, text=True)  # fmt: skip
     ckpt = work / "results/checkpoints/M0.2/pulse/mode1.npz"
@@ -87,14 +113,29 @@ def test_tiny_dns_through_sbatch_resumes_after_scancel_and_equals_a_local_run(tm
     assert proc.returncode == 0, out[-4000:]
 
     # every job went through sbatch, with the rule's threads and runtime
-    jobs = [j for j in re.findall(r"JobId=(\d+).*", _jobcomp()) if j not in before]
-    records = [ln for ln in _jobcomp().splitlines() if re.search(r"JobId=(\d+) ", ln)
-               and re.search(r"JobId=(\d+) ", ln).group(1) not in before]  # fmt: skip
-    states = [re.search(r"JobState=(\w+)", r).group(1) for r in records]
-    assert len(jobs) == 3 and states.count("CANCELLED") == 1, records  # base flow, pulse x 2
-    assert states.count("COMPLETED") == 2
-    assert all("TimeLimit=120" in r for r in records)  # resources.dns_runtime_min
-    assert any("cpu=2" in r for r in records) and any("cpu=1" in r for r in records)
+    assert accounting or _jobcomp(), "neither sacct nor a job-completion log has the jobs"
+    if accounting:  # base flow, pulse (cancelled), pulse (resubmitted), in job id order
+        for _ in range(60):  # slurmctld sends the last job's end to slurmdbd asynchronously
+            acct = {j: r for j, r in _sacct_jobs(since).items() if j not in before_acct}
+            if len(acct) >= 3 and not any(r[0] in ("PENDING", "RUNNING") for r in acct.values()):
+                break
+            time.sleep(0.5)
+        ids = ",".join(map(str, sorted(acct)))
+        print("\n" + _sacct("-X", "-j", ids, f"--format={SACCT_TABLE}").stdout)
+        print(_sacct("-j", ids, f"--format={SACCT_STEPS}").stdout)
+        rows = [acct[j] for j in sorted(acct)]
+        assert [r[0].split()[0] for r in rows] == ["COMPLETED", "CANCELLED", "COMPLETED"], rows
+        assert [r[2] for r in rows] == ["2", "1", "1"], rows  # baseflow_threads, dns_threads
+        assert all(r[1] == "02:00:00" for r in rows), rows  # resources.dns_runtime_min
+    if _jobcomp():
+        jobs = [j for j in re.findall(r"JobId=(\d+).*", _jobcomp()) if j not in before]
+        records = [ln for ln in _jobcomp().splitlines() if re.search(r"JobId=(\d+) ", ln)
+                   and re.search(r"JobId=(\d+) ", ln).group(1) not in before]  # fmt: skip
+        states = [re.search(r"JobState=(\w+)", r).group(1) for r in records]
+        assert len(jobs) == 3 and states.count("CANCELLED") == 1, records  # base flow, pulse x 2
+        assert states.count("COMPLETED") == 2
+        assert all("TimeLimit=120" in r for r in records)  # resources.dns_runtime_min
+        assert any("cpu=2" in r for r in records) and any("cpu=1" in r for r in records)
     # logs where docs/cluster.md says: the rule's log and one SLURM log per job
     assert (work / "results/logs/dns/M0.2/pulse/mode1.log").exists()
     slurm_logs = list((work / ".snakemake/slurm_logs").rglob("*.log"))
