@@ -168,8 +168,9 @@ HINF = dict(w_max=0.0035, cl_scale=0.0032)
 @pytest.fixture(scope="module")
 def hinf(models):
     """These models' transients are faster and larger than the DNS-identified ones: with the
-    default control weight the phase margin at the mode-2 input is 42 deg, with twice it 51."""
-    return fc.design_hinf(fc.combine(models), dt=DT, control_weight=2.0, **HINF)
+    default weights the phase margin at the mode-2 input is 40 deg; half the bandwidth and
+    twice the control weight give 46."""
+    return fc.design_hinf(fc.combine(models), dt=DT, bandwidth=1.0, control_weight=2.0, **HINF)
 
 
 def test_hinf_servo_passes_the_design_checks(hinf):

@@ -312,7 +312,7 @@ def design_hinf(
     inputs: Sequence[str] | None = None,
     w_max: float,
     cl_scale: float,
-    bandwidth: float = 1.0,
+    bandwidth: float = 2.0,
     s_peak: float = 2.0,
     control_weight: float = 1.0,
     t_omega: float = 10.0,

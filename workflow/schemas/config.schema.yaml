@@ -391,7 +391,7 @@ properties:
         additionalProperties: false
         default: {}
         properties:
-          bandwidth: {$ref: "#/$defs/positive", default: 1.0, description: "frequency below which W1 asks |S| < 1 (c/U)^-1"}
+          bandwidth: {$ref: "#/$defs/positive", default: 2.0, description: "frequency below which W1 asks |S| < 1 (c/U)^-1"}
           s_peak: {type: number, exclusiveMinimum: 1.0, default: 2.0, description: "the high-frequency bound W1 and W3 put on |S| and |T|"}
           control_weight: {$ref: "#/$defs/positive", default: 1.0, description: "weight on K S (scaled deflection command per scaled lift error)"}
           t_omega: {$ref: "#/$defs/positive", default: 10.0, description: "roll-off frequency of the T weight (c/U)^-1"}
