@@ -141,14 +141,16 @@ def test_default_campaign_is_the_measured_grid_choice(default):
     assert default["sine"]["fit_periods"] == 1
 
 
-@pytest.mark.parametrize("overlay", ["coarse.yaml", "mach_sweep.yaml"])
-def test_coarse_overlays_keep_the_previous_default_numerics(default, overlay):
+@pytest.mark.parametrize("overlays", [["coarse.yaml"], ["coarse.yaml", "mach_sweep.yaml"]])
+def test_coarse_overlays_keep_the_previous_default_numerics(default, overlays):
     """config/coarse.yaml is the default until issue 20 (the grid and numerics of every result
-    docs/ reports for the coarse grid), and the Mach sweep, run on it, pins the same: dx_min
-    0.015 without aligned edges, the explicit step, a global-step base flow, one DNS per
-    frequency fitted over two periods; modes, Mach, pulse and maneuvers as the default's."""
-    cfg = load(f"config/{overlay}")
-    for job, case in cases.all_cases(cfg, grid_convergence=overlay == "coarse.yaml").items():
+    docs/ reports for the coarse grid), alone and under the Mach sweep (the coarse sweep of
+    docs/results/coarse/): dx_min 0.015 without aligned edges, the explicit step, a
+    global-step base flow, one DNS per frequency fitted over two periods; modes, Mach, pulse
+    and maneuvers as the default's."""
+    cfg = load(*[f"config/{o}" for o in overlays])
+    alone = overlays == ["coarse.yaml"]
+    for job, case in cases.all_cases(cfg, grid_convergence=alone).items():
         case = validate_case(copy.deepcopy(case))
         if job.startswith(("baseflow", "pulse", "sine", "maneuver")):
             assert case["grid"]["dx_min"] == 0.015 and case["grid"]["nx"] == 200, job
@@ -157,10 +159,33 @@ def test_coarse_overlays_keep_the_previous_default_numerics(default, overlay):
             assert not case.get("baseflow", {}).get("local_time_step", False), job
         assert case["time"].get("viscous", "explicit") == "explicit", job
     assert cfg["sine"]["excitation"] == "single" and cfg["sine"]["fit_periods"] == 2
-    if overlay == "coarse.yaml":
+    if alone:
         assert job_counts(cfg)["sine"] == 12
         keys = ("modes", "mach", "pulse", "maneuvers", "sysid", "control")
         assert {k: cfg[k] for k in keys} == {k: default[k] for k in keys}
+
+
+def test_the_mach_sweep_runs_on_the_default_grid_with_one_blend_time():
+    """config/mach_sweep.yaml: the default grid and numerics with the step-independent blend,
+    whose relaxation time T (the grid's explicit free-stream step) is the viscous limit there,
+    the same at M = 0.1, 0.2 and 0.3 (on the coarse grid it is the acoustic one, which grows
+    with M: 2.7x over the sweep), so the blend adds no Mach dependence of its own."""
+    from flexwing.dns.setup import build_solver
+
+    cfg = load("config/mach_sweep.yaml")
+    grid = {"extent": 30.0, "nx": 200, "ny": 160, "dx_min": 0.004, "align_edges": True}
+    T, T_coarse = {}, {}
+    coarse = load("config/coarse.yaml", "config/mach_sweep.yaml")
+    for m in cfg["mach"]:
+        tag = f"{m:g}"
+        case = validate_case(copy.deepcopy(cases.pulse_case(cfg, tag, "mode1")))
+        assert {k: case["grid"][k] for k in grid} == grid and case["time"]["viscous"] == "rkl2"
+        assert case["numerics"]["step_independent"] is True
+        T[m] = build_solver(case).blend_time
+        other = validate_case(copy.deepcopy(cases.pulse_case(coarse, tag, "mode1")))
+        T_coarse[m] = build_solver(other).blend_time
+    assert max(T.values()) == pytest.approx(min(T.values()), rel=1e-12)
+    assert T_coarse[0.3] / T_coarse[0.1] > 2.5
 
 
 def test_sweep_fans_out(default):

@@ -1,20 +1,22 @@
 closed_loop_spectral_radius: 0.9892042123357504
 stable: true
-disk_gain_margin_db_mode1: 10.576371244539668
-disk_phase_margin_deg_mode1: 57.03041046067851
-disk_gain_margin_db_mode2: 7.7424367795026185
-disk_phase_margin_deg_mode2: 45.404007196712286
+disk_gain_margin_db_mode1: 10.576371244539535
+disk_phase_margin_deg_mode1: 57.03041046067804
+disk_gain_margin_db_mode2: 7.742436779502394
+disk_phase_margin_deg_mode2: 45.404007196711234
 disk_gain_margin_db_mode3: 28.72642150997227
 disk_phase_margin_deg_mode3: 85.80591172218048
-disk_gain_margin_db_min: 7.7424367795026185
-disk_phase_margin_deg_min: 45.404007196712286
-disk_gain_margin_db_output: 10.902912323432938
-disk_phase_margin_deg_output: 58.18423375116216
+disk_gain_margin_db_min: 7.742436779502394
+disk_phase_margin_deg_min: 45.404007196711234
+disk_gain_margin_db_output: 10.902912323432918
+disk_phase_margin_deg_output: 58.18423375116208
 S_peak: 1.3984607643658535
 S_peak_omega: 28.76183983517848
 rhp_zeros_z: []
 rhp_zeros_s: []
 S_at_rhp_zeros: []
+bandwidth: 2.0426913170008576
+bandwidth_limit: 13.333333333333332
 design:
   kind: lqg_servo
   inputs:

@@ -1,0 +1,58 @@
+closed_loop_spectral_radius: 0.9999996348924478
+stable: true
+disk_gain_margin_db_mode1: 11.10870403645353
+disk_phase_margin_deg_mode1: 58.892713617547734
+disk_gain_margin_db_mode2: 9.669793494455291
+disk_phase_margin_deg_mode2: 53.63125593465213
+disk_gain_margin_db_mode3: 29.555031274817182
+disk_phase_margin_deg_mode3: 86.18722868460975
+disk_gain_margin_db_min: 9.669793494455291
+disk_phase_margin_deg_min: 53.63125593465213
+disk_gain_margin_db_output: 12.210901636358589
+disk_phase_margin_deg_output: 62.44977909602528
+S_peak: 1.3170239809896382
+S_peak_omega: 18.508917091852016
+rhp_zeros_z: []
+rhp_zeros_s: []
+S_at_rhp_zeros: []
+bandwidth: 3.2820190482141487
+bandwidth_limit: 13.333333333333332
+design:
+  kind: hinf_mixsyn
+  inputs:
+  - mode1
+  - mode2
+  - mode3
+  dt: 0.05
+  w_max: 0.0035
+  cl_scale: 0.0032
+  bandwidth: 2.0
+  s_peak: 2.0
+  control_weight: 1.0
+  t_omega: 10.0
+  actuator_omega: 1.5
+  actuator_damping: 0.7
+  design_order: 10
+  delay: 0.07500000000000001
+  gamma: 0.8759014867724457
+  controller_order: 13
+  states:
+  - k1
+  - k2
+  - k3
+  - k4
+  - k5
+  - k6
+  - k7
+  - k8
+  - k9
+  - k10
+  - k11
+  - k12
+  - k13
+  - W_mode1
+  - W_mode2
+  - W_mode3
+  - W_dot_mode1
+  - W_dot_mode2
+  - W_dot_mode3
