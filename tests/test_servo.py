@@ -106,14 +106,11 @@ def test_the_campaigns_servo_passes_the_design_checks():
     assert c["S_peak"] <= 2.0
 
 
-def test_the_controller_file_runs_the_designed_loop(models, servo, tmp_path):
-    path = save_discrete(fc.to_discrete(servo), tmp_path / "servo.nc")
-    ctrl = load_discrete(path)
-    assert isinstance(ctrl, DiscreteLTI) and ctrl.dt == DT
-    assert ctrl.inputs == ["r", "C_L_prev"] and ctrl.outputs[0] == "W_ddot_mode1"
+def _file_runs_the_designed_loop(servo, ctrl, models):
+    """The loop by hand, the plant sampled exactly and the controller from its file, equals
+    the designed loop (`simulate_loop`), and so does the servo the summary rule rebuilds."""
     r = np.where(np.arange(300) >= 20, 0.0032, 0.0)
     cl_ref, u_ref = fc.simulate_loop(servo, r)
-    # the same loop by hand: the plant sampled exactly, the controller from its file
     P = servo.plant
     A, B, C = (np.asarray(M) for M in (P.A, P.B, P.C))
     x, y_prev = np.zeros(A.shape[0]), 0.0
@@ -124,8 +121,17 @@ def test_the_controller_file_runs_the_designed_loop(models, servo, tmp_path):
         x, y_prev = A @ x + B @ u[:, k], cl[k]
     np.testing.assert_allclose(cl, cl_ref, atol=1e-12 * np.abs(cl_ref).max(), rtol=1e-9)
     np.testing.assert_allclose(u, u_ref, atol=1e-9 * np.abs(u_ref).max(), rtol=1e-9)
-    back = fc.servo_from(ctrl, fc.combine(models))  # what the summary rule rebuilds
+    back = fc.servo_from(ctrl, fc.combine(models))
     np.testing.assert_allclose(fc.simulate_loop(back, r)[0], cl_ref, rtol=1e-9, atol=1e-15)
+    return back
+
+
+def test_the_controller_file_runs_the_designed_loop(models, servo, tmp_path):
+    path = save_discrete(fc.to_discrete(servo), tmp_path / "servo.nc")
+    ctrl = load_discrete(path)
+    assert isinstance(ctrl, DiscreteLTI) and ctrl.dt == DT
+    assert ctrl.inputs == ["r", "C_L_prev"] and ctrl.outputs[0] == "W_ddot_mode1"
+    _file_runs_the_designed_loop(servo, ctrl, models)
 
 
 def test_commanded_input_integrates_held_accelerations_exactly():
@@ -234,21 +240,8 @@ def test_the_hinf_controller_file_runs_the_designed_loop(models, hinf, tmp_path)
     """The file's arrays and recorded state labels rebuild the same loop (the actuator's W and
     W_dot merged with the plant's, as closed_loop does for the LQG servo)."""
     ctrl = load_discrete(save_discrete(fc.to_discrete(hinf), tmp_path / "hinf.nc"))
-    r = np.where(np.arange(300) >= 20, 0.0032, 0.0)
-    cl_ref, u_ref = fc.simulate_loop(hinf, r)
-    P = hinf.plant
-    A, B, C = (np.asarray(M) for M in (P.A, P.B, P.C))
-    x, y_prev = np.zeros(A.shape[0]), 0.0
-    cl, u = np.empty(r.size), np.empty((3, r.size))
-    for k, rk in enumerate(r):
-        cl[k] = (C @ x).item()
-        u[:, k] = ctrl.step([rk, y_prev])
-        x, y_prev = A @ x + B @ u[:, k], cl[k]
-    np.testing.assert_allclose(cl, cl_ref, atol=1e-12 * np.abs(cl_ref).max(), rtol=1e-9)
-    np.testing.assert_allclose(u, u_ref, atol=1e-9 * np.abs(u_ref).max(), rtol=1e-9)
-    back = fc.servo_from(ctrl, fc.combine(models))
+    back = _file_runs_the_designed_loop(hinf, ctrl, models)
     assert back.design["kind"] == "hinf_mixsyn"
-    np.testing.assert_allclose(fc.simulate_loop(back, r)[0], cl_ref, rtol=1e-9, atol=1e-15)
 
 
 def test_hinf_rejects_impossible_weights(models):

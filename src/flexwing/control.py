@@ -243,19 +243,8 @@ def design_servo(
         s_next = np.concatenate([zeta_next, Phk @ xk + Gak @ u, [e + dt * (r - z)]])
         return s_next, u
 
-    # the update is linear in (s, r, z): its matrices by probing with unit vectors
-    Ac, Bc = np.zeros((ns, ns)), np.zeros((ns, 2))
-    Cc, Dc = np.zeros((m, ns)), np.zeros((m, 2))
-    for i in range(ns):
-        Ac[:, i], Cc[:, i] = update(np.eye(ns)[i], 0.0, 0.0)
-    for j, (r, z) in enumerate(((1.0, 0.0), (0.0, 1.0))):
-        Bc[:, j], Dc[:, j] = update(np.zeros(ns), r, z)
-    ctrl = control.StateSpace(
-        Ac, Bc, Cc, Dc, dt,
-        inputs=["r", "C_L_prev"], outputs=[f"W_ddot_{k}" for k in labels],
-        states=[f"xhat{i + 1}" for i in range(nx)] + ["C_L_prev_hat"]
-        + [st[i] for i in kin] + ["integral"],
-    )  # fmt: skip
+    states = [f"xhat{i + 1}" for i in range(nx)] + ["C_L_prev_hat"] + [st[i] for i in kin]
+    ctrl = _probed_controller(update, ns, labels, dt, states + ["integral"])
     design = {
         "kind": "lqg_servo",
         "inputs": labels,
@@ -270,6 +259,23 @@ def design_servo(
         "estimator_poles_max_abs": float(np.max(np.abs(np.linalg.eigvals(Phz - Phz @ M_cur @ Hm)))),
     }
     return Servo(ss=ctrl, plant=P, dt=dt, inputs=labels, design=design)
+
+
+def _probed_controller(update, ns: int, labels, dt: float, states) -> control.StateSpace:
+    """The controller file's StateSpace of a sample update ``update(s, r, z) -> (s_next, u)``
+    linear in (s, r, z) (r the reference, z the previous sample's lift, u the W_ddot of
+    ``labels``): its matrices by probing with unit vectors."""
+    m = len(labels)
+    Ac, Bc = np.zeros((ns, ns)), np.zeros((ns, 2))
+    Cc, Dc = np.zeros((m, ns)), np.zeros((m, 2))
+    for i in range(ns):
+        Ac[:, i], Cc[:, i] = update(np.eye(ns)[i], 0.0, 0.0)
+    for j, (r, z) in enumerate(((1.0, 0.0), (0.0, 1.0))):
+        Bc[:, j], Dc[:, j] = update(np.zeros(ns), r, z)
+    return control.StateSpace(
+        Ac, Bc, Cc, Dc, dt,
+        inputs=["r", "C_L_prev"], outputs=[f"W_ddot_{k}" for k in labels], states=states,
+    )  # fmt: skip
 
 
 def _kinematic_controller(K: control.StateSpace, labels, *, dt, w_max, cl_scale, omega_a, zeta_a):
@@ -291,18 +297,8 @@ def _kinematic_controller(K: control.StateSpace, labels, *, dt, w_max, cl_scale,
         x_next = np.concatenate([Ak @ xk + Bk[:, 0] * e, W + dt * (Wd + 0.5 * dt * u), Wd + dt * u])
         return x_next, u
 
-    Ac, Bc = np.zeros((ns, ns)), np.zeros((ns, 2))
-    Cc, Dc = np.zeros((m, ns)), np.zeros((m, 2))
-    for i in range(ns):
-        Ac[:, i], Cc[:, i] = update(np.eye(ns)[i], 0.0, 0.0)
-    for j, (r, z) in enumerate(((1.0, 0.0), (0.0, 1.0))):
-        Bc[:, j], Dc[:, j] = update(np.zeros(ns), r, z)
-    return control.StateSpace(
-        Ac, Bc, Cc, Dc, dt,
-        inputs=["r", "C_L_prev"], outputs=[f"W_ddot_{k}" for k in labels],
-        states=[f"k{i + 1}" for i in range(nk)] + [f"W_{k}" for k in labels]
-        + [f"W_dot_{k}" for k in labels],
-    )  # fmt: skip
+    states = [f"k{i + 1}" for i in range(nk)] + [f"W_{k}" for k in labels]
+    return _probed_controller(update, ns, labels, dt, states + [f"W_dot_{k}" for k in labels])
 
 
 def design_hinf(
