@@ -241,7 +241,7 @@ def test_servo_and_control_summary_scripts(tmp_path):
     from conftest import load_campaign
 
     from flexwing import control as fc
-    from flexwing.cases import CONTROL_TASKS, CONTROLLERS, control_inputs
+    from flexwing.cases import CONTROL_TASKS, CONTROLLERS, control_inputs, servo_config
     from flexwing.discrete import load_discrete
 
     cfg = load_campaign()
@@ -265,7 +265,8 @@ def test_servo_and_control_summary_scripts(tmp_path):
     for name in CONTROLLERS:
         out = SimpleNamespace(controller=str(ctrl_dir / f"{name}.nc"),
                               checks=str(ctrl_dir / f"{name}_checks.yaml"))  # fmt: skip
-        job = mock(tmp_path, output=out, params={"control": c}, models=models)
+        job = mock(tmp_path, output=out, params={"control": servo_config(cfg, name)},
+                   models=models)  # fmt: skip
         job.wildcards.controller = name
         script("servo").main(job)
         got = yaml.safe_load(open(out.checks))

@@ -257,12 +257,26 @@ def maneuver_case(config: Mapping, mach: str | float, name: str) -> dict:
 
 CONTROL_TASKS = ("tracking_step", "tracking_multisine", "gust")
 #: the lift servos of the control tasks: flexwing.control.design_servo and design_hinf
-CONTROLLERS = ("lqg", "hinf")
+CONTROLLERS = ("lqg", "hinf")  # the keys of SERVO_KEYS
 
 
 def control_inputs(config: Mapping) -> list[str]:
     """The modes the controller commands: control.inputs, or every mode of the campaign."""
     return list(config["control"]["inputs"] or [f"mode{k}" for k in config["modes"]])
+
+
+#: the control keys each servo's design reads besides the shared ones (workflow/scripts/servo.py)
+SERVO_KEYS = {"lqg": ("w_ddot_max", "integral_time", "noise_ratio"), "hinf": ("hinf",)}
+
+
+def servo_config(config: Mapping, controller: str) -> dict:
+    """The control section one servo's design reads (its job's params: a change of the other
+    servo's keys, or of the tasks, leaves it alone), with the inputs resolved."""
+    if controller not in SERVO_KEYS:
+        raise ConfigError("control.controllers", f"unknown servo {controller!r}")
+    c = config["control"]
+    keys = ("sample_time", "w_max", "cl_step") + SERVO_KEYS[controller]
+    return {**{k: c[k] for k in keys}, "inputs": control_inputs(config)}
 
 
 def control_reference(config: Mapping, task: str) -> dict:

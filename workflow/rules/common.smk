@@ -113,10 +113,7 @@ def dns_case(kind):
 
 def servo_params(wildcards):
     """The control keys one servo's design reads (a change of the other's reruns only it)."""
-    c = config["control"]
-    own = {"lqg": ["w_ddot_max", "integral_time", "noise_ratio"], "hinf": ["hinf"]}
-    keys = ["sample_time", "w_max", "cl_step"] + own[wildcards.controller]
-    return {**{k: c[k] for k in keys}, "inputs": cases.control_inputs(config)}
+    return cases.servo_config(config, wildcards.controller)
 
 
 MULTISINE = config["sine"]["excitation"] == "multisine"

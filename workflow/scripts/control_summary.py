@@ -70,10 +70,10 @@ def main(snakemake):
         sens = {f"{NAMES[name]}, {'+'.join(s.inputs)}": (w, control.sensitivity(s, w))
                 for (_, name), s in servos.items()}  # fmt: skip
         # a single-mode design for contrast: its |S| cannot beat the RHP zero z (|S(z)| = 1)
-        both = next(iter(models.values()))
-        first = both.models[0]
+        first_mach = next(iter(models.values()))
+        first = first_mach.models[0]
         single = control.design_servo(
-            both, dt=c["sample_time"], inputs=[first.input], w_max=c["w_max"],
+            first_mach, dt=c["sample_time"], inputs=[first.input], w_max=c["w_max"],
             w_ddot_max=c["w_ddot_max"], cl_scale=c["cl_step"],
             integral_time=c["integral_time"], noise_ratio=c["noise_ratio"],
         )  # fmt: skip
