@@ -301,6 +301,7 @@ def test_wildcard_lookup_refuses_unknown_tags(default):
         ({"thickness_trend": {"target": -0.009}}, "target"),
         ({"thickness_trend": {"studies": ["consistent", "a/b"]}}, "a/b"),
         ({"thickness_trend": {"studies": ["consistent"]}}, "studies"),
+        ({"control": {"gust": {"x_start": 0.0}}}, "x_start"),  # the front on the plate at t = 0
     ],
 )
 def test_schema_rejects_bad_edits(override, key):
@@ -320,6 +321,7 @@ def test_schema_rejects_bad_edits(override, key):
         ({"modes": [], "rigid": []}, "modes"),
         ({"steady_lift": {"studies": ["nowhere"]}}, "steady_lift.studies"),
         ({"thickness_trend": {"studies": ["consistent", "nowhere"]}}, "thickness_trend.studies"),
+        ({"control": {"gust": {"t_end": 9.0}}}, "control.gust.t_end"),  # the gust leaves at 10
     ],
 )
 def test_cross_key_checks_name_the_key(override, key):

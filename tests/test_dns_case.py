@@ -48,6 +48,7 @@ def test_good_case_gets_defaults():
         (("inputs", "mode1"), {"kind": "linear_ramp", "w_max": 1e-3}, "inputs.mode1"),
         (("numerics", "sponge_width"), 9.9, "numerics.sponge_width"),
         (("body", "bdim_order"), 2, "body.bdim_order"),
+        (("gust",), {"amplitude": 0.01, "length": 6.0, "x_start": -0.5}, "gust.x_start"),
     ],
 )
 def test_bad_case_names_key(path, value, key):

@@ -161,6 +161,38 @@ def test_numba_blend_matches_numpy_blend_of_deflected_pitched_plate(order):
     assert np.abs(q_nb - s.q).max() > 1e-3  # the blend did act
 
 
+def test_superposed_gust_is_the_state_plus_the_frozen_gust(grid):
+    """A run's start (`Solver.superpose_gust`): the transverse velocity rises by v_g(x, t)
+    exactly, density, u and pressure unchanged (the exact inviscid solution a v(x - U t) wave
+    is), and the held edge layers carry free stream plus gust. Reference: the gust's own
+    formula (`Gust.v`); tolerance round-off."""
+    from flexwing.dns.bdim import NoBody
+    from flexwing.dns.boundaries import Gust
+    from flexwing.dns.gas import primitives_numpy
+
+    gas = Gas(reynolds=100.0, mach=0.2)
+    gust = Gust(amplitude=0.02, length=4.0, x_start=-2.0)
+    s = Solver(grid, gas, NoBody(), sponge_width=3.0, sponge_strength=2.0, gust=gust, t=0.5)
+    q0 = _smooth_state(grid, gas)
+    s.q[:] = q0
+    s.superpose_gust()
+    u0, v0, p0, _ = primitives_numpy(q0, gas)
+    u, v, p, _ = primitives_numpy(s.q, gas)
+    vg = gust.v(grid.x, 0.5)
+    assert vg.max() > 0.9 * 0.02 and np.count_nonzero(vg) > 10  # the gust lies on this grid
+    inner = (slice(2, -2), slice(2, -2))
+    np.testing.assert_array_equal(s.q[0], q0[0])
+    np.testing.assert_allclose(u[inner], u0[inner], rtol=1e-14, atol=0)
+    np.testing.assert_allclose(v[inner], (v0 + vg[:, None])[inner], rtol=0, atol=1e-15)
+    np.testing.assert_allclose(p[inner], p0[inner], rtol=1e-12, atol=0)
+    edge = gas.free_stream()[2] + gas.free_stream()[0] * vg
+    np.testing.assert_allclose(s.q[2, :, 0], edge, rtol=0, atol=1e-15)
+    still = Solver(grid, gas, NoBody(), sponge_width=3.0, sponge_strength=2.0)
+    still.q[:] = q0
+    still.superpose_gust()  # no gust: nothing changes
+    np.testing.assert_array_equal(still.q, q0)
+
+
 def test_sponge_source_is_the_pull_toward_a_moved_target(grid):
     """rhs_stage's sponge term -sigma (q - q_target) with q_target = q_inf + change: the rhs
     with the source added equals the numpy oracle's with the moved target, in every RK mode."""

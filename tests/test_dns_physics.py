@@ -252,11 +252,13 @@ def test_cylinder_re100_m02():
 def test_gust_reaches_the_plate_position_as_prescribed():
     """The sponge-imposed 1 - cos gust (control.gust of the default config) on the coarse grid
     (config/coarse.yaml, where it was measured) without a body: at the plate's leading edge its
-    transverse velocity follows the frozen gust v_g(0, t). Reference: the exact inviscid
-    solution (a v(x - U t) wave is divergence-free). Tolerances: peak 10 % (viscous decay over
-    the ~15 c travelled at Re 100, nu k^2 t ~ 0.04 for the gust's wavenumber, plus the
-    imposition in the sponge's ramp), rms difference 5 % of the amplitude, timing 0.2 c/U.
-    Measured: 0.94, 2.5 %, 0.03."""
+    transverse velocity follows the frozen gust v_g(0, t), the state starting with the gust's
+    part inside the domain as a run does. Reference: the exact inviscid solution (a v(x - U t)
+    wave is divergence-free). Tolerances: peak 10 % (viscous decay over the 3-9 c travelled at
+    Re 100, nu k^2 t ~ 0.01-0.03 for the gust's wavenumber, the stretched grid's 0.2-0.8 c
+    cells, the imposition in the sponge's ramp), rms difference 5 % of the amplitude, timing
+    0.2 c/U. Measured: 0.969, 1.9 %, 0.00 (the front at x = -12, imposed by the sponge alone:
+    0.94, 2.5 %, 0.03)."""
     from conftest import ROOT, load_campaign
 
     from flexwing import cases
@@ -269,6 +271,7 @@ def test_gust_reaches_the_plate_position_as_prescribed():
     case = validate_case(cases.gust_open_case(cfg, "0.2"))
     s = build_solver(case, with_inputs=False)
     s.body = NoBody()
+    s.superpose_gust()  # as a run starts (`run.run_forced`)
     i0, j0 = int(np.argmin(np.abs(s.grid.x))), int(np.argmin(np.abs(s.grid.y)))
     t_end = g["x_start"] * -1 + g["length"] + 2.0
     ts, v = [], []
@@ -280,6 +283,9 @@ def test_gust_reaches_the_plate_position_as_prescribed():
     ts, v = np.array(ts), np.array(v)
     frozen = np.array([s.gust.v(s.grid.x[i0], t) for t in ts])
     amp = g["amplitude"]
+    rms, lag = np.sqrt(np.mean((v - frozen) ** 2)), ts[v.argmax()] - ts[frozen.argmax()]
+    print(f"gust at the leading edge: peak {v.max() / amp:.4f} of w_g, rms difference "
+          f"{rms / abs(amp):.4f} of w_g, timing {lag:+.4f}")  # fmt: skip
     assert v.max() == pytest.approx(amp, rel=0.10)
-    assert np.sqrt(np.mean((v - frozen) ** 2)) < 0.05 * abs(amp)
+    assert rms < 0.05 * abs(amp)
     assert abs(ts[v.argmax()] - ts[frozen.argmax()]) < 0.2

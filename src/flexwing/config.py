@@ -279,6 +279,13 @@ def check_config(config: Mapping) -> list[str]:
                 "control.sample_time", f"must be a multiple (>= 2) of control.dt_output "
                 f"{c['dt_output']}, got {c['sample_time']}"
             )  # fmt: skip
+        g = c["gust"]
+        leaves = 1.0 - g["x_start"] + g["length"]  # its tail past the trailing edge (U = 1)
+        if g["t_end"] <= leaves:
+            raise ConfigError(
+                "control.gust.t_end", f"{g['t_end']} ends the gust runs before the gust has "
+                f"passed the plate (at t = 1 - x_start + length = {leaves:g})"
+            )  # fmt: skip
     fm = config["figures"]["mach"]
     if fm is not None and tag(fm) not in mach_tags(config):
         raise ConfigError("figures.mach", f"{fm} is not one of mach = {config['mach']}")

@@ -360,16 +360,17 @@ properties:
       gust:
         description: >
           the gust-rejection task: a vertical 1 - cos gust of amplitude w_g/U and length (chords),
-          its front starting at x_start (in the upstream sponge, which imposes it), run to t_end
-          with the loop open and closed (flexwing.dns.boundaries.Gust)
+          its front at x_start at t = 0 (at least a chord upstream of the leading edge; the
+          state starts with the gust's part inside the domain, the upstream sponge imposes the
+          rest), run to t_end with the loop open and closed (flexwing.dns.boundaries.Gust)
         type: object
         additionalProperties: false
         default: {}
         properties:
           amplitude: {type: number, minimum: -0.05, maximum: 0.05, default: 0.01}
           length: {$ref: "#/$defs/positive", default: 6.0}
-          x_start: {type: number, default: -12.0}
-          t_end: {$ref: "#/$defs/positive", default: 26.0}
+          x_start: {type: number, maximum: -1.0, default: -3.0}
+          t_end: {$ref: "#/$defs/positive", default: 17.0}
       controllers:
         description: >
           the designs run in closed loop, each on every task: lqg (the LQG servo above,

@@ -200,7 +200,8 @@ CASE_SCHEMA = {
             "properties": {
                 "amplitude": {"type": "number", "minimum": -0.2, "maximum": 0.2},
                 "length": _POS,
-                "x_start": _NUM,
+                # the front at least a chord upstream of the leading edge at t = 0
+                "x_start": {"type": "number", "maximum": -1.0},
             },
         },
         # closed loop (`run.run_forced` with a controller): the lift reference, a maneuver

@@ -494,6 +494,7 @@ def run_forced(case: dict, out, baseflow, *, log=None, checkpoint_path=None, con
     if k == 0:
         solver.q[:] = q_base
         solver.t = 0.0
+        solver.superpose_gust()  # the gust's part inside the domain at t = 0 (none: still air)
         solver.apply_body(solver.q, 0.0)
     snap_times = sorted(case["run"]["snapshot_times"])
     maneuvers = solver.body.inputs

@@ -385,6 +385,20 @@ class Solver:
         self.t = t + dt
         self.step_count += 1
 
+    def superpose_gust(self) -> None:
+        """Add the gust of the time self.t to the state: v += v_g(x, t) at unchanged density
+        and pressure (a v that depends on x alone is an exact inviscid solution), and hold
+        the edge layers at it. A run's start: the sponge's target already carries the part of
+        the gust inside the domain, so the state must too, and a front that starts in the
+        interior (close upstream of the plate, a shorter run) is then no impulse."""
+        if self.gust is None:
+            return
+        q = self.q
+        vg = self.gust.v(self.grid.x, self.t)[:, None]
+        q[3] += q[2] * vg + 0.5 * q[0] * vg * vg  # kinetic energy of v + v_g, at the old q[2]
+        q[2] += q[0] * vg
+        self._gust_edges(self.t)
+
     def _gust_edges(self, t: float) -> None:
         """The two held layers of every side at free stream plus gust at time t (the kernels
         hold them over the next step): edges held at still air would block the gust's
