@@ -101,6 +101,10 @@ def test_the_graph_is_read():
             ["flexwing.dns", "flexwing.control", "flexwing.rom", "flexwing.model"],
         ),
         ("flexwing.model", ["flexwing.rom", "flexwing.sysid", "flexwing.dns"]),
+        (
+            "flexwing.disturbance",
+            ["flexwing.rom", "flexwing.sysid", "flexwing.dns", "flexwing.control"],
+        ),
         ("flexwing.lti", ["flexwing.rom", "flexwing.sysid", "flexwing.model", "flexwing.dns"]),
         ("flexwing.rom", ["flexwing.sysid", "flexwing.dns", "flexwing.validation"]),
         ("flexwing.sysid", ["flexwing.dns", "flexwing.validation", "flexwing.plots"]),

@@ -87,6 +87,26 @@ def test_sensitivity_is_one_at_a_single_actuators_rhp_zero(models):
     assert c["S_at_rhp_zeros"][0] == pytest.approx(1.0, abs=1e-6)
 
 
+def test_gust_prediction_is_the_designed_loop_driven_by_the_gust_model(servo):
+    """The models' own prediction of the gust task: the disturbance model's lift (Kussner's
+    function) fed to the designed loop is simulate_loop's output to round-off, and the loop,
+    whose |S| rises with frequency, rejects a slow gust better than a fast one."""
+    from flexwing.disturbance import KUSSNER
+    from flexwing.dns.boundaries import Gust
+
+    t = np.arange(0.0, 40.0, DT)
+    out = {}
+    for length in (3.0, 30.0):
+        v = Gust(amplitude=0.01, length=length, x_start=-3.0).v(0.0, t)
+        out[length] = p = fc.gust_prediction(servo, KUSSNER, t, v)
+        np.testing.assert_allclose(p["cl_open"], KUSSNER.response(t, v), rtol=0, atol=1e-15)
+        cl, u = fc.simulate_loop(servo, np.zeros_like(t), p["cl_open"])
+        np.testing.assert_array_equal(p["cl_closed"], cl)
+        np.testing.assert_array_equal(p["w_ddot"], u)
+    assert 0.5 < out[3.0]["peak_reduction"] < out[30.0]["peak_reduction"] < 1.0
+    assert out[3.0]["rms_reduction"] < out[30.0]["rms_reduction"]
+
+
 def test_the_campaigns_servo_passes_the_design_checks():
     """The default config's design on the default campaign's reduced models (DNS-identified,
     committed in tests/data): stable, disk margins >= 6 dB and 45 deg at every plant input,

@@ -99,10 +99,10 @@ def test_control_target_reduces_every_mode_model():
     counts = job_counts("control")
     check(counts, {"model_reduction": 3, "control": 1, "identify": 3, "bode": 3})
     # the two servos (LQG, H-infinity) on the three reduced models, a closed-loop DNS per
-    # servo and task (two tracking, one gust) and the gust with the loop open, one summary
-    check(
-        counts, {"servo": 2, "closed_loop": 6, "gust_open": 1, "control_summary": 1, "baseflow": 1}
-    )
+    # servo and task (two tracking, one gust), the gust with the loop open and its lift's
+    # model, one summary
+    check(counts, {"servo": 2, "closed_loop": 6, "gust_open": 1, "gust_model": 1,
+                   "control_summary": 1, "baseflow": 1})  # fmt: skip
     assert "rom_summary" not in counts
     counts = job_counts("control", "--config", "control={controllers: [lqg]}")
     check(counts, {"servo": 1, "closed_loop": 3, "gust_open": 1, "control_summary": 1})

@@ -242,7 +242,10 @@ def test_servo_and_control_summary_scripts(tmp_path):
 
     from flexwing import control as fc
     from flexwing.cases import CONTROL_TASKS, CONTROLLERS, control_inputs, servo_config
+    from flexwing.cases import gust_spec as gust_spec_of
     from flexwing.discrete import load_discrete
+    from flexwing.disturbance import GustLiftModel, load_gust_model
+    from flexwing.dns.boundaries import Gust
 
     cfg = load_campaign()
     c = {**cfg["control"], "inputs": control_inputs(cfg)}
@@ -259,8 +262,13 @@ def test_servo_and_control_summary_scripts(tmp_path):
         "tracking_multisine": c["cl_step"] * np.sin(0.5 * 0.05 * k),
         "gust": np.zeros(k.size),
     }
-    # the gust: its open-loop lift d (a 1 - cos bump) as the output disturbance
-    d = np.where((k > 100) & (k < 220), 0.5 * 0.03 * (1 - np.cos(2 * np.pi * (k - 100) / 120)), 0)
+    # the gust: the campaign's 1 - cos gust, its open-loop lift d that of a known Kussner-form
+    # model (the output disturbance of the loops), on the run files' 0.01 c/U times
+    gust_spec = gust_spec_of(cfg)
+    truth = GustLiftModel(4.0, [0.4, 0.6], [0.3, 2.5])
+    t_fine = np.arange((k.size - 1) * 5 + 1) * 0.01
+    cl_open = truth.response(t_fine, Gust(**gust_spec).v(0.0, t_fine))
+    d = cl_open[::5]
     controllers, checks, runs = [], [], []
     for name in CONTROLLERS:
         out = SimpleNamespace(controller=str(ctrl_dir / f"{name}.nc"),
@@ -281,17 +289,22 @@ def test_servo_and_control_summary_scripts(tmp_path):
             _loop_run(servo, refs[task], d=d if task == "gust" else None).to_netcdf(path)
             runs.append(str(path))
     gust_open = _loop_run(servo, np.zeros(k.size))
-    gust_open["cl"] = ("time", np.repeat(d, 5)[: gust_open.sizes["time"]])
+    gust_open["cl"] = ("time", cl_open)
     gust_open.to_netcdf(dns_dir / "gust_open.nc")
+    gust_model = str(ctrl_dir / "gust_model.nc")
+    script("gust_model").main(mock(tmp_path, output=[gust_model], params={"gust": gust_spec},
+                                   gust=str(dns_dir / "gust_open.nc")))  # fmt: skip
+    fitted = load_gust_model(gust_model)
+    assert fitted.gain == pytest.approx(4.0, rel=1e-6) and fitted.info["nrmse"] < 1e-8
     summ = SimpleNamespace(
         table=str(tmp_path / "control_summary.csv"),
         png=str(tmp_path / "cl.png"),
         pdf=str(tmp_path / "cl.pdf"),
     )
     script("control_summary").main(
-        mock(tmp_path, output=summ, params={"control": c, "dpi": 50},
+        mock(tmp_path, output=summ, params={"control": c, "gust": gust_spec, "dpi": 50},
              controller=controllers, checks=checks, runs=runs, models=models,
-             gust_open=[str(dns_dir / "gust_open.nc")])
+             gust_open=[str(dns_dir / "gust_open.nc")], gust_model=[gust_model])
     )  # fmt: skip
     table = pd.read_csv(summ.table)
     assert list(table["task"]) == list(CONTROL_TASKS) * len(CONTROLLERS)
@@ -307,6 +320,10 @@ def test_servo_and_control_summary_scripts(tmp_path):
         # removes much of a disturbance that lasts ~6 c/U (within its bandwidth)
         assert gust["peak_reduction"] == pytest.approx(gust["peak_reduction_rom"], abs=1e-9)
         assert gust["peak_reduction"] > 0.5 and gust["rms_reduction"] > 0.5, gust["controller"]
+        # the gust model recovered from the open-loop record predicts the same loop
+        assert gust["peak_reduction_predicted"] == pytest.approx(gust["peak_reduction"], abs=1e-6)
+        assert gust["rms_reduction_predicted"] == pytest.approx(gust["rms_reduction"], abs=1e-6)
+        assert gust["dns_vs_prediction_nrmse_cl"] < 1e-6 and gust["gust_model_nrmse"] < 1e-8
     assert Path(summ.png).stat().st_size > 10_000
 
 

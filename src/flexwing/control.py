@@ -19,6 +19,7 @@ import scipy.linalg as sla
 import xarray as xr
 
 from .discrete import DiscreteLTI
+from .disturbance import GustLiftModel
 from .maneuvers import Commanded
 from .model import PulseModel
 from .rom import Rom, combine, frequency_response, relative_l2_error
@@ -30,6 +31,7 @@ __all__ = [
     "design_checks",
     "design_hinf",
     "design_servo",
+    "gust_prediction",
     "loop_comparison",
     "loop_metrics",
     "output_loop",
@@ -446,6 +448,25 @@ def simulate_loop(servo: Servo, r: np.ndarray, d: np.ndarray | None = None):
         out[:, k] = C @ x + D @ v[:, k]
         x = A @ x + B @ v[:, k]
     return out[0], out[1:]
+
+
+def gust_prediction(servo: Servo, gust: GustLiftModel, t, v, n_samples: int | None = None):
+    """The loop's gust rejection predicted from the models alone: the gust's lift from its
+    disturbance model (`flexwing.disturbance`, driven by the gust velocity v(t) at the leading
+    edge from rest; t from 0, finer than the sample time for accuracy) at the samples k dt
+    (k < n_samples, default all within t) as the output disturbance of the designed loop
+    (`simulate_loop`, r = 0). Returns the open- and closed-loop lift (``cl_open``,
+    ``cl_closed``), the commands (``w_ddot``) and the fractions of the open loop's peak and
+    rms lift the loop removes (``peak_reduction``, ``rms_reduction``)."""
+    t, v = np.asarray(t, float), np.asarray(v, float)
+    n = int(np.floor(t[-1] / servo.dt + 1e-9)) + 1 if n_samples is None else int(n_samples)
+    d = np.interp(np.arange(n) * servo.dt, t, gust.response(t, v))
+    cl, u = simulate_loop(servo, np.zeros_like(d), d)
+    return {
+        "cl_open": d, "cl_closed": cl, "w_ddot": u,
+        "peak_reduction": float(1.0 - np.max(np.abs(cl)) / np.max(np.abs(d))),
+        "rms_reduction": float(1.0 - np.sqrt(np.mean(cl**2) / np.mean(d**2))),
+    }  # fmt: skip
 
 
 def _input_loop(servo: Servo, i: int) -> control.StateSpace:

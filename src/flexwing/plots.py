@@ -498,7 +498,8 @@ def closed_loop_figure(
 ):
     """Closed-loop lift tracking: per task (column) the reference, model-loop and DNS-loop
     lift (top) and the deflections W_k of the commanded modes (bottom, DNS solid, model
-    dashed); last column the output sensitivity |S| of each design given in ``sensitivity``
+    dashed; a gust task's ``cl_predicted``, the loop on the models driven by the gust model,
+    dotted); last column the output sensitivity |S| of each design given in ``sensitivity``
     (name -> (omega, |S|)) and, as vertical lines, the bandwidth limits z/2 of the RHP zeros
     given as ``sensitivity["_limits"]`` (label -> frequency). ``extra`` (label -> {task:
     comparison}) adds another controller's DNS-loop lift to the top panels; ``label`` names
@@ -517,6 +518,9 @@ def closed_loop_figure(
             tag = f", {label}" if label else ""
             ax.plot(t, c["cl_rom"].values, color="C0", lw=1.2, label="model loop" + tag)
             ax.plot(t, c["cl_dns"].values, color="C3", lw=1.0, label="DNS loop" + tag)
+            if "cl_predicted" in c:  # the models and the gust model alone
+                ax.plot(t, c["cl_predicted"].values, color="C2", lw=1.0, ls=":",
+                        label="predicted (gust model)" + tag)  # fmt: skip
             for k, (lab, other) in enumerate((extra or {}).items()):
                 if task in other:
                     o = other[task]

@@ -90,6 +90,25 @@ use rule pulse as gust_open with:
         checkpoint=f"{CKPT}/M{{mach}}/gust_open.npz",
 
 
+# The gust's lift as a disturbance model (Kussner's form, flexwing.sysid.gust), identified from
+# the open-loop gust run; the summary predicts each servo's gust rejection with it.
+
+
+rule gust_model:
+    input:
+        gust=f"{DNS}/gust_open.nc",
+    output:
+        "results/control/M{mach}/gust_model.nc",
+    log:
+        f"{LOGS}/control/M{{mach}}/gust_model.log",
+    conda:
+        "../../envs/flexwing.yaml"
+    params:
+        gust=cases.gust_spec(config),
+    script:
+        "../scripts/gust_model.py"
+
+
 rule control_summary:
     input:
         controller=expand(
@@ -109,6 +128,7 @@ rule control_summary:
             task=cases.CONTROL_TASKS,
         ),
         gust_open=expand(f"{DNS}/gust_open.nc", mach=MACHS),
+        gust_model=expand("results/control/M{mach}/gust_model.nc", mach=MACHS),
         models=expand(
             "results/control/M{mach}/{input}_reduced.nc",
             mach=MACHS,
@@ -132,6 +152,7 @@ rule control_summary:
         "../../envs/flexwing.yaml"
     params:
         control=config["control"],
+        gust=cases.gust_spec(config),
         dpi=config["figures"]["dpi"],
     script:
         "../scripts/control_summary.py"

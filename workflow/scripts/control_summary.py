@@ -1,5 +1,6 @@
 """Rule `control_summary`: every closed-loop DNS beside the same loop on the models
-(flexwing.control.loop_comparison), one row per controller and task of control_summary.csv,
+(flexwing.control.loop_comparison; the gust task also beside the models' own prediction with
+the gust model, control.gust_prediction), one row per controller and task of control_summary.csv,
 and the figure (the first controller's lift and deflections, the others' DNS lift beside it,
 the output sensitivity of each design against the RHP-zero limit of a single-mode design)."""
 
@@ -13,6 +14,8 @@ from _common import logged, save_figure, save_table
 
 from flexwing import control, plots, rom
 from flexwing.discrete import load_discrete
+from flexwing.disturbance import load_gust_model
+from flexwing.dns.boundaries import Gust
 
 #: the controllers' names in the figure
 NAMES = {"lqg": "LQG servo", "hinf": "H-infinity servo"}
@@ -21,9 +24,28 @@ CHECKS = ("disk_gain_margin_db_min", "disk_phase_margin_deg_min", "S_peak", "ban
           "bandwidth_limit")  # fmt: skip
 
 
-def _row(task: str, name: str, servo, cmp, checks: dict, c: dict, mach: float) -> dict:
+def _predicted(cmp, run, servo, gust_model, gust: Gust) -> dict:
+    """The gust task predicted by the models alone (the disturbance model in the designed
+    loop, `control.gust_prediction`, on the run's output times), beside the DNS: the
+    prediction's columns, and its closed-loop lift in the comparison (``cl_predicted``)."""
+    t = np.asarray(run["time"].values, float)
+    p = control.gust_prediction(servo, gust_model, t, gust.v(0.0, t), cmp.sizes["sample"])
+    cmp["cl_predicted"] = ("sample", p["cl_closed"],
+                           {"units": "1", "long_name": "lift coefficient, predicted by the models "
+                            "and the gust model"})  # fmt: skip
+    return {
+        "peak_reduction_predicted": p["peak_reduction"],
+        "rms_reduction_predicted": p["rms_reduction"],
+        "dns_vs_prediction_nrmse_cl": rom.relative_l2_error(p["cl_closed"], cmp["cl_dns"].values),
+        "gust_model_nrmse": float(gust_model.info["nrmse"]),
+    }
+
+
+def _row(task: str, name: str, servo, cmp, checks: dict, c: dict, mach: float,
+         predicted: dict) -> dict:  # fmt: skip
     m = control.loop_metrics(cmp)
-    row = {"task": task, "controller": name, "mach": mach, "inputs": "+".join(servo.inputs), **m}
+    row = {"task": task, "controller": name, "mach": mach, "inputs": "+".join(servo.inputs), **m,
+           **predicted}  # fmt: skip
     if task != "tracking_step":  # a steady error is the step's number only
         row["steady_error"] = np.nan
     close = m["dns_vs_rom_nrmse_cl"] <= c["nrmse_max"]
@@ -55,6 +77,8 @@ def main(snakemake):
         for p in inp.gust_open:
             with xr.open_dataset(p) as ds:
                 gusts[Path(p).parent.name] = ds.load()
+        gust_models = {Path(p).parent.name: load_gust_model(p) for p in inp.gust_model}
+        gust = Gust(**snakemake.params.gust)
         rows, cmps = [], {}
         for path in inp.runs:
             path = Path(path)
@@ -63,9 +87,12 @@ def main(snakemake):
                 run = ds.load()
             servo = servos[(mach_dir, name)]
             cmp = control.loop_comparison(run, servo, gusts[mach_dir] if task == "gust" else None)
+            predicted = {}
+            if task == "gust":
+                predicted = _predicted(cmp, run, servo, gust_models[mach_dir], gust)
             cmps.setdefault(NAMES[name], {})[task] = cmp
             rows.append(_row(task, name, servo, cmp, checks[(mach_dir, name)], c,
-                             float(run.attrs["mach"])))  # fmt: skip
+                             float(run.attrs["mach"]), predicted))  # fmt: skip
         w = np.logspace(-2, np.log10(np.pi / c["sample_time"]) - 1e-9, 400)
         sens = {f"{NAMES[name]}, {'+'.join(s.inputs)}": (w, control.sensitivity(s, w))
                 for (_, name), s in servos.items()}  # fmt: skip
