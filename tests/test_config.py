@@ -218,6 +218,26 @@ def test_cases_follow_the_dns_contract(default):
     assert validate_case(pulse)["time"]["t_end"] == default["pulse"]["t_end"]
 
 
+def test_scaled_control_cases_differ_from_the_tasks_in_their_amplitude_alone(default):
+    """control.amplitudes: a scaled closed-loop case is the task's case with the reference's
+    (or the gust's) amplitude times the multiple, nothing else; at 1 it is the task's case."""
+    for task in cases.CONTROL_TASKS:
+        base = cases.closed_loop_case(default, "0.2", task)
+        assert cases.closed_loop_case(default, "0.2", task, "1") == base
+        two = cases.closed_loop_case(default, "0.2", task, "2")
+        ref, ref2 = base["feedback"]["reference"], two["feedback"]["reference"]
+        if task == "gust":
+            assert two["gust"]["amplitude"] == 2 * base["gust"]["amplitude"]
+            two["gust"]["amplitude"] = base["gust"]["amplitude"]
+        else:
+            assert ref2.pop(next(k for k in ("w_max", "amplitude") if k in ref2)) == 2 * ref.pop(
+                next(k for k in ("w_max", "amplitude") if k in ref)
+            )
+        assert two == base
+    assert cases.gust_open_case(default, "0.2", "5")["gust"]["amplitude"] == pytest.approx(0.05)
+    assert cases.control_scales(default) == ["2", "5"]
+
+
 def test_sine_case_ends_on_whole_periods_after_settling(default):
     for w in campaign.omega_tags(default):
         case = cases.sine_case(default, "0.2", "mode1", w)
@@ -302,6 +322,7 @@ def test_wildcard_lookup_refuses_unknown_tags(default):
         ({"thickness_trend": {"studies": ["consistent", "a/b"]}}, "a/b"),
         ({"thickness_trend": {"studies": ["consistent"]}}, "studies"),
         ({"control": {"gust": {"x_start": 0.0}}}, "x_start"),  # the front on the plate at t = 0
+        ({"control": {"amplitudes": [0]}}, "amplitudes"),
     ],
 )
 def test_schema_rejects_bad_edits(override, key):

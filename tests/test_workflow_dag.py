@@ -108,6 +108,15 @@ def test_control_target_reduces_every_mode_model():
     check(counts, {"servo": 1, "closed_loop": 3, "gust_open": 1, "control_summary": 1})
 
 
+def test_control_amplitude_target_runs_every_task_at_each_multiple_with_the_same_servos():
+    """`snakemake control_amplitude`: at 2x and 5x, a closed-loop DNS per servo and task and
+    an open-loop gust each, the servos of `control` (not redesigned), one table."""
+    counts = job_counts("control_amplitude")
+    check(counts, {"closed_loop_scaled": 12, "gust_open_scaled": 2, "closed_loop": 6,
+                   "gust_open": 1, "servo": 2, "control_amplitude": 1})  # fmt: skip
+    assert "control_amplitude" not in job_counts("control")
+
+
 def test_physics_tests_target_is_one_job_outside_all():
     """`snakemake physics_tests`: the physics-marked checks as one job, not part of `all`."""
     assert job_counts("physics_tests") == {"physics_tests": 1}

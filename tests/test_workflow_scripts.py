@@ -327,6 +327,63 @@ def test_servo_and_control_summary_scripts(tmp_path):
     assert Path(summ.png).stat().st_size > 10_000
 
 
+def test_control_amplitude_script_tables_every_amplitude(tmp_path):
+    """The LQG servo's loop on the models as the runs at amplitude 1 and 2 (the files in the
+    workflow's layout): the loop is linear, so every relative number is the same at both and
+    the largest deflection doubles; the row's amplitude comes from the run's folder."""
+    import shutil
+
+    from flexwing import control as fc
+    from flexwing.discrete import save_discrete
+
+    ctrl_dir, mach_dir = tmp_path / "control" / "M0.2", tmp_path / "dns" / "M0.2"
+    ctrl_dir.mkdir(parents=True)
+    models = []
+    for k in (1, 2, 3):
+        models.append(str(ctrl_dir / f"mode{k}_reduced.nc"))
+        shutil.copy(ROOT / "tests" / "data" / "default_M0.2" / f"mode{k}_reduced.nc", models[-1])
+    servo = fc.design_servo(
+        rom.combine([rom.load_model(p) for p in models]),
+        dt=0.05,
+        w_max=0.0035,
+        w_ddot_max=0.003,
+        cl_scale=0.0032,
+        integral_time=1.0,
+    )
+    ctrl = str(ctrl_dir / "lqg.nc")
+    save_discrete(fc.to_discrete(servo), ctrl)
+    k = np.arange(201)
+    refs = {"tracking_step": np.where(k >= 20, 0.0032, 0.0), "gust": np.zeros(k.size)}
+    d = np.where((k > 40) & (k < 160), 0.5 * 0.03 * (1 - np.cos(2 * np.pi * (k - 40) / 120)), 0)
+    runs, opens = [], []
+    for scale, where in ((1, mach_dir), (2, mach_dir / "amplitude_x2")):
+        (where / "closed_loop" / "lqg").mkdir(parents=True)
+        for task, r in refs.items():
+            runs.append(str(where / "closed_loop" / "lqg" / f"{task}.nc"))
+            dd = scale * d if task == "gust" else None
+            _loop_run(servo, scale * r, d=dd).to_netcdf(runs[-1])
+        gust_open = _loop_run(servo, np.zeros(k.size))
+        gust_open["cl"] = ("time", np.repeat(scale * d, 5)[: gust_open.sizes["time"]])
+        opens.append(str(where / "gust_open.nc"))
+        gust_open.to_netcdf(opens[-1])
+    out = Files(table=str(tmp_path / "control_amplitude.csv"))
+    script("control_amplitude").main(
+        mock(tmp_path, output=out, params={"control": {}}, controller=[ctrl], models=models,
+             runs=runs, gust_open=opens)
+    )  # fmt: skip
+    table = pd.read_csv(out.table)
+    assert list(table["amplitude"]) == [1.0, 2.0, 1.0, 2.0]
+    assert list(table["task"]) == ["gust", "gust", "tracking_step", "tracking_step"]
+    for _, pair in table.groupby("task"):
+        one, two = pair.iloc[0], pair.iloc[1]
+        for col in ("tracking_nrmse_dns", "steady_error", "peak_reduction", "rms_reduction"):
+            if np.isfinite(one[col]):
+                assert two[col] == pytest.approx(one[col], rel=1e-9), col
+        assert two["W_abs_max"] == pytest.approx(2 * one["W_abs_max"], rel=1e-9)
+        assert (pair["dns_vs_rom_nrmse_cl"] < 1e-9).all()
+    assert table.loc[table["task"] == "gust", "peak_reduction"].gt(0.5).all()
+
+
 def test_rigid_checks_script_tables_every_mach(tmp_path, theodorsen_models):
     """Theodorsen's own pitch and plunge models at M = 0.2, saved and read back: one table
     with the Mach number, every check passing (the library's reference case)."""

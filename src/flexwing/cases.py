@@ -22,6 +22,7 @@ from .config import (
     merge,
     omega_tags,
     omega_value,
+    tag,
 )
 from .dns.case import CaseError, validate_case
 from .maneuvers import base_frequency, low_peak_phases
@@ -279,28 +280,40 @@ def servo_config(config: Mapping, controller: str) -> dict:
     return {**{k: c[k] for k in keys}, "inputs": control_inputs(config)}
 
 
-def control_reference(config: Mapping, task: str) -> dict:
-    """The lift reference of a closed-loop task, as a maneuver dict (its W is C_L)."""
+def control_reference(config: Mapping, task: str, scale: float = 1.0) -> dict:
+    """The lift reference of a closed-loop task, as a maneuver dict (its W is C_L); `scale`
+    multiplies its amplitude (control.amplitudes)."""
     c = config["control"]
     if task == "tracking_step":  # a step over 0.01 c/U, C2-smooth (the pulse's ramp shape)
         t1 = float(c["step_time"])
-        return {"kind": "linear_ramp", "w_max": float(c["cl_step"]), "a": 1000.0,
+        return {"kind": "linear_ramp", "w_max": float(c["cl_step"]) * scale, "a": 1000.0,
                 "t1": t1, "t2": t1 + 0.01}  # fmt: skip
     if task == "tracking_multisine":
-        return _multisine(c["cl_step"], c["multisine_omega"], 0.25)
+        return _multisine(float(c["cl_step"]) * scale, c["multisine_omega"], 0.25)
     if task == "gust":  # regulation: hold the base flow's lift against the gust
         return {"kind": "still"}
     raise ConfigError("control", f"unknown closed-loop task {task!r} (one of {CONTROL_TASKS})")
 
 
-def gust_spec(config: Mapping) -> dict:
-    """The gust of the control tasks (`dns.boundaries.Gust` arguments)."""
+def gust_spec(config: Mapping, scale: float = 1.0) -> dict:
+    """The gust of the control tasks (`dns.boundaries.Gust` arguments), its amplitude times
+    `scale` (control.amplitudes)."""
     g = config["control"]["gust"]
-    return {k: float(g[k]) for k in ("amplitude", "length", "x_start")}
+    spec = {k: float(g[k]) for k in ("amplitude", "length", "x_start")}
+    spec["amplitude"] *= float(scale)
+    return spec
 
 
-def closed_loop_case(config: Mapping, mach: str | float, task: str) -> dict:
-    """Closed-loop DNS of one task: the controlled inputs commanded by the controller file."""
+def control_scales(config: Mapping) -> list[str]:
+    """The tags of control.amplitudes: the multiples of the tasks' amplitudes that target
+    `control_amplitude` runs with the same controllers."""
+    return [tag(a) for a in config["control"]["amplitudes"]]
+
+
+def closed_loop_case(config: Mapping, mach: str | float, task: str, scale="1") -> dict:
+    """Closed-loop DNS of one task: the controlled inputs commanded by the controller file;
+    `scale` (a tag) multiplies the reference's or the gust's amplitude."""
+    scale = float(scale)
     c = config["control"]
     inputs = {
         k: {"kind": "commanded", "sample_time": float(c["sample_time"])}
@@ -308,20 +321,20 @@ def closed_loop_case(config: Mapping, mach: str | float, task: str) -> dict:
     }
     t_end = c["gust"]["t_end"] if task == "gust" else c["t_end"]
     case = _forced(config, mach_value(config, mach), inputs, t_end, c["dt_output"])
-    case["feedback"] = {"reference": control_reference(config, task)}
+    case["feedback"] = {"reference": control_reference(config, task, scale)}
     if task == "gust":
-        case["gust"] = gust_spec(config)
+        case["gust"] = gust_spec(config, scale)
     return case
 
 
-def gust_open_case(config: Mapping, mach: str | float) -> dict:
+def gust_open_case(config: Mapping, mach: str | float, scale="1") -> dict:
     """The gust task with the loop open: the plate held undeformed (mode 1 at rest)."""
     c = config["control"]
     case = _forced(
         config, mach_value(config, mach), {"mode1": {"kind": "still"}}, c["gust"]["t_end"],
         c["dt_output"],
     )  # fmt: skip
-    case["gust"] = gust_spec(config)
+    case["gust"] = gust_spec(config, float(scale))
     return case
 
 

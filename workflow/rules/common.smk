@@ -31,6 +31,7 @@ wildcard_constraints:
     grid=labels.NAME_PATTERN,
     study=labels.NAME_PATTERN,
     task="|".join(cases.CONTROL_TASKS),
+    scale=labels.TAG_PATTERN,
     controller="|".join(cases.CONTROLLERS),
 
 
@@ -102,6 +103,12 @@ def dns_case(kind):
             return cases.gust_open_case(config, wildcards.mach)
         if kind == "closed_loop":
             return cases.closed_loop_case(config, wildcards.mach, wildcards.task)
+        if kind == "closed_loop_scaled":
+            return cases.closed_loop_case(
+                config, wildcards.mach, wildcards.task, wildcards.scale
+            )
+        if kind == "gust_open_scaled":
+            return cases.gust_open_case(config, wildcards.mach, wildcards.scale)
         if kind == "steady":
             return cases.steady_case(
                 config, wildcards.study, wildcards.grid, wildcards.input

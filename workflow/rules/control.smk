@@ -158,6 +158,84 @@ rule control_summary:
         "../scripts/control_summary.py"
 
 
+# Target `control_amplitude` (not in `control`): every task at the multiples control.amplitudes
+# of its amplitude (lift step, multisine, gust) with the same controllers; how the loops and
+# the models' prediction of them degrade as the DNS leaves the models' linear range.
+
+
+use rule closed_loop as closed_loop_scaled with:
+    output:
+        f"{DNS}/amplitude_x{{scale}}/closed_loop/{{controller}}/{{task}}.nc",
+    log:
+        f"{LOGS}/dns/M{{mach}}/amplitude_x{{scale}}/closed_loop/{{controller}}/{{task}}.log",
+    benchmark:
+        f"{BENCH}/dns/M{{mach}}/amplitude_x{{scale}}/closed_loop/{{controller}}/{{task}}.tsv"
+    params:
+        runner="closed_loop",
+        case=dns_case("closed_loop_scaled"),
+        checkpoint=f"{CKPT}/M{{mach}}/amplitude_x{{scale}}/closed_loop/{{controller}}/{{task}}.npz",
+
+
+use rule gust_open as gust_open_scaled with:
+    output:
+        f"{DNS}/amplitude_x{{scale}}/gust_open.nc",
+    log:
+        f"{LOGS}/dns/M{{mach}}/amplitude_x{{scale}}/gust_open.log",
+    benchmark:
+        f"{BENCH}/dns/M{{mach}}/amplitude_x{{scale}}/gust_open.tsv"
+    params:
+        runner="forced",
+        case=dns_case("gust_open_scaled"),
+        checkpoint=f"{CKPT}/M{{mach}}/amplitude_x{{scale}}/gust_open.npz",
+
+
+rule control_amplitude:
+    input:
+        controller=expand(
+            "results/control/M{mach}/{controller}.nc",
+            mach=MACHS,
+            controller=CONTROLLERS,
+        ),
+        models=expand(
+            "results/control/M{mach}/{input}_reduced.nc",
+            mach=MACHS,
+            input=cases.control_inputs(config),
+        ),
+        runs=expand(
+            f"{DNS}/closed_loop/{{controller}}/{{task}}.nc",
+            mach=MACHS,
+            controller=CONTROLLERS,
+            task=cases.CONTROL_TASKS,
+        )
+        + expand(
+            f"{DNS}/amplitude_x{{scale}}/closed_loop/{{controller}}/{{task}}.nc",
+            mach=MACHS,
+            scale=cases.control_scales(config),
+            controller=CONTROLLERS,
+            task=cases.CONTROL_TASKS,
+        ),
+        gust_open=expand(f"{DNS}/gust_open.nc", mach=MACHS)
+        + expand(
+            f"{DNS}/amplitude_x{{scale}}/gust_open.nc",
+            mach=MACHS,
+            scale=cases.control_scales(config),
+        ),
+    output:
+        table=report(
+            f"{TAB}/control_amplitude.csv",
+            caption=f"{CAPTION}/control_amplitude.rst",
+            category="Control",
+        ),
+    log:
+        f"{LOGS}/control/control_amplitude.log",
+    conda:
+        "../../envs/flexwing.yaml"
+    params:
+        control=config["control"],
+    script:
+        "../scripts/control_amplitude.py"
+
+
 # The open-loop gust against the plunge model driven by the gust's velocity at mid-chord
 # (validation.gust_plunge_equivalence); in `control` when plunge is an input (`rigid`).
 rule gust_plunge:

@@ -371,6 +371,15 @@ properties:
           length: {$ref: "#/$defs/positive", default: 6.0}
           x_start: {type: number, maximum: -1.0, default: -3.0}
           t_end: {$ref: "#/$defs/positive", default: 17.0}
+      amplitudes:
+        description: >
+          multiples of the tasks' amplitudes (the lift step and multisine, cl_step; the gust's
+          amplitude) that target `control_amplitude` runs every task at, with the same
+          controllers (a design whose weights scale together is the same controller)
+        type: array
+        items: {type: number, exclusiveMinimum: 0}
+        uniqueItems: true
+        default: [2, 5]
       controllers:
         description: >
           the designs run in closed loop, each on every task: lqg (the LQG servo above,
