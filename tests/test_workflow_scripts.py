@@ -233,10 +233,21 @@ def _loop_run(servo, task_ref, dt_out=0.01, d=None):
     )
 
 
+def _reduced_models(ctrl_dir: Path) -> list[str]:
+    """The committed reduced models of modes 1-3 copied into the workflow's layout."""
+    import shutil
+
+    ctrl_dir.mkdir(parents=True)
+    models = []
+    for k in (1, 2, 3):
+        models.append(str(ctrl_dir / f"mode{k}_reduced.nc"))
+        shutil.copy(ROOT / "tests" / "data" / "default_M0.2" / f"mode{k}_reduced.nc", models[-1])
+    return models
+
+
 def test_servo_and_control_summary_scripts(tmp_path):
     """Both controllers designed by the `servo` rule's script, their loops run on the models
     (as stand-ins for the DNS runs) in the workflow's file layout, and the summary's rows."""
-    import shutil
 
     from conftest import load_campaign
 
@@ -250,11 +261,7 @@ def test_servo_and_control_summary_scripts(tmp_path):
     cfg = load_campaign()
     c = {**cfg["control"], "inputs": control_inputs(cfg)}
     ctrl_dir, dns_dir = tmp_path / "control" / "M0.2", tmp_path / "dns" / "M0.2"
-    ctrl_dir.mkdir(parents=True)
-    models = []
-    for k in (1, 2, 3):
-        models.append(str(ctrl_dir / f"mode{k}_reduced.nc"))
-        shutil.copy(ROOT / "tests" / "data" / "default_M0.2" / f"mode{k}_reduced.nc", models[-1])
+    models = _reduced_models(ctrl_dir)
     combined = rom.combine([rom.load_model(p) for p in models])
     k = np.arange(301)
     refs = {
@@ -331,17 +338,12 @@ def test_control_amplitude_script_tables_every_amplitude(tmp_path):
     """The LQG servo's loop on the models as the runs at amplitude 1 and 2 (the files in the
     workflow's layout): the loop is linear, so every relative number is the same at both and
     the largest deflection doubles; the row's amplitude comes from the run's folder."""
-    import shutil
 
     from flexwing import control as fc
     from flexwing.discrete import save_discrete
 
     ctrl_dir, mach_dir = tmp_path / "control" / "M0.2", tmp_path / "dns" / "M0.2"
-    ctrl_dir.mkdir(parents=True)
-    models = []
-    for k in (1, 2, 3):
-        models.append(str(ctrl_dir / f"mode{k}_reduced.nc"))
-        shutil.copy(ROOT / "tests" / "data" / "default_M0.2" / f"mode{k}_reduced.nc", models[-1])
+    models = _reduced_models(ctrl_dir)
     servo = fc.design_servo(
         rom.combine([rom.load_model(p) for p in models]),
         dt=0.05,
