@@ -3,8 +3,9 @@
 :func:`identify_gust` fits Kussner's form (`flexwing.disturbance.GustLiftModel`) to the lift of
 a plate held still in a known gust: for given rates b_i the lift is linear in c_i = gain a_i
 (each lag's response to v is a known signal), so the c_i are a linear least-squares solution
-and only the rates are searched (variable projection, over log b_i, from Kussner's rates and a
-spread of others). gain = sum c_i and a_i = c_i / gain then meet psi(0) = 0 by construction.
+and only the rates are searched (variable projection, over log b_i within RATE_BOUNDS, from
+Kussner's rates and a spread of others). gain = sum c_i and a_i = c_i / gain then meet
+psi(0) = 0 by construction.
 """
 
 from __future__ import annotations
@@ -15,7 +16,13 @@ from scipy.optimize import least_squares
 from ..disturbance import KUSSNER, GustLiftModel
 from ..lti import lsim_foh
 
-__all__ = ["identify_gust"]
+__all__ = ["RATE_BOUNDS", "identify_gust"]
+
+#: the rates searched, per c/U: from a lag far slower than any record (1e-3) to one that
+#: follows the gust within a sample (1e2); a lift part that follows the gust at once ends at
+#: the upper bound instead of at a rate of 1e13
+RATE_BOUNDS = (1e-3, 1e2)
+LOG_RATE_BOUNDS = tuple(np.log(RATE_BOUNDS))
 
 
 def _lags(t: np.ndarray, v: np.ndarray, rates: np.ndarray) -> np.ndarray:
@@ -44,11 +51,12 @@ def identify_gust(t, v, cl, *, n_lags: int = 2) -> GustLiftModel:
         return c, X @ c - cl
 
     base = np.log(KUSSNER.rates) if n_lags == 2 else np.log(np.geomspace(0.2, 3.0, n_lags))
+    lo, hi = LOG_RATE_BOUNDS
     best = None
     for shift in (0.0, -1.0, 1.0, 2.0):  # Kussner's rates, and a decade of others
-        start = base + shift * np.linspace(-0.5, 0.5, n_lags)
-        fit = least_squares(lambda p: coefficients(p)[1], start, x_scale=1.0, xtol=1e-12,
-                            ftol=1e-14, gtol=1e-14, max_nfev=400)  # fmt: skip
+        start = np.clip(base + shift * np.linspace(-0.5, 0.5, n_lags), lo + 1e-9, hi - 1e-9)
+        fit = least_squares(lambda p: coefficients(p)[1], start, bounds=LOG_RATE_BOUNDS,
+                            xtol=1e-12, ftol=1e-14, gtol=1e-14, max_nfev=400)  # fmt: skip
         if best is None or fit.cost < best.cost:
             best = fit
     c, res = coefficients(best.x)
