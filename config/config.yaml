@@ -68,9 +68,10 @@ maneuvers:
 # 2.2 %, above the 1 % target.
 sysid: {order: null, order_slack: 1.0}
 
-# Lift feedback (target `control`, not in `all`): an LQG servo on the reduced models of every
-# mode (control.inputs null), closed-loop DNS of a lift step and of a multisine reference,
-# beside the same loop on the models.
+# Lift feedback (target `control`, not in `all`): an LQG and an H-infinity servo on the reduced
+# models of every mode (control.inputs null), closed-loop DNS of a lift step, a multisine
+# reference and a gust (control.gust) with each, beside the same loops on the models; target
+# `control_amplitude` runs them at control.amplitudes (2x, 5x).
 control: {inputs: null, sample_time: 0.05, cl_step: 0.0032, w_max: 0.0035, w_ddot_max: 0.003,
           integral_time: 1.0, t_end: 15.0}
 
