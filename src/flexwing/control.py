@@ -33,6 +33,7 @@ __all__ = [
     "design_servo",
     "gust_prediction",
     "loop_comparison",
+    "loop_delay",
     "loop_metrics",
     "output_loop",
     "sampled_plant",
@@ -139,6 +140,12 @@ class Servo:
     dt: float
     inputs: list[str]
     design: dict = field(default_factory=dict)
+
+
+def loop_delay(dt: float) -> float:
+    """The loop's delay with the sample time dt: the hold's half sample and the measurement's
+    sample (the controller reads the lift of the previous sample)."""
+    return 1.5 * dt
 
 
 def _models_of(model: PulseModel | Rom, inputs: Sequence[str] | None) -> list[PulseModel]:
@@ -359,7 +366,7 @@ def design_hinf(
             warnings.filterwarnings("ignore", r"(?s).*order of a minimal realization")
             G = control.balred(G, int(design_order), method="truncate")
     order = int(G.nstates)
-    tau = 1.5 * dt
+    tau = loop_delay(dt)
     Gd = control.series(G, control.ss(control.tf([-tau / 2, 1.0], [tau / 2, 1.0])))
     s = control.tf("s")
     W1 = control.ss((s / s_peak + bandwidth) / (s + 1e-4 * bandwidth))
@@ -523,7 +530,7 @@ def design_checks(servo: Servo) -> dict:
     # and 1/tau for the loop's delay (the hold's half sample and the measurement's sample)
     up = np.nonzero(np.abs(S) >= 1.0 / np.sqrt(2.0))[0]
     out["bandwidth"] = float(w[up[0]]) if up.size else float(w[-1])
-    limits = [1.0 / (1.5 * servo.dt)]
+    limits = [1.0 / loop_delay(servo.dt)]
     if zs.size:
         limits.append(float(np.min(np.abs(out["rhp_zeros_s"]))) / 2.0)
     out["bandwidth_limit"] = min(limits)

@@ -495,6 +495,7 @@ def closed_loop_figure(
     sensitivity: Mapping,
     extra: Mapping[str, Mapping[str, xr.Dataset]] | None = None,
     label: str = "",
+    shape_task: str | None = None,
 ):
     """Closed-loop lift tracking: per task (column) the reference, model-loop and DNS-loop
     lift (top) and the deflections W_k of the commanded modes (bottom, DNS solid, model
@@ -503,7 +504,8 @@ def closed_loop_figure(
     (name -> (omega, |S|)) and, as vertical lines, the bandwidth limits z/2 of the RHP zeros
     given as ``sensitivity["_limits"]`` (label -> frequency). ``extra`` (label -> {task:
     comparison}) adds another controller's DNS-loop lift to the top panels; ``label`` names
-    the controller of ``comparisons`` in the legends."""
+    the controller of ``comparisons`` in the legends. Below the sensitivity: the deflected
+    mean line of the DNS loop at a few times of ``shape_task`` (default the last task)."""
     tasks = list(comparisons)
     with paper_style():
         fig, axes = plt.subplots(2, len(tasks) + 1, figsize=(4.0 * (len(tasks) + 1), 5.6),
@@ -549,6 +551,32 @@ def closed_loop_figure(
         ax.set_ylabel(r"$|S|$")
         ax.set_title("output sensitivity")
         ax.legend(fontsize=7)
-        axes[1, -1].axis("off")
+        shape_task = shape_task or tasks[-1]
+        _deflected_shapes(axes[1, -1], comparisons[shape_task], shape_task)
         fig.tight_layout()
     return fig
+
+
+def _deflected_shapes(ax, c: xr.Dataset, task: str, n_times: int = 5) -> None:
+    """The plate's mean line w(x)/c = sum_k W_k sin(k pi x) of the DNS loop at n_times
+    samples spread over the part of the record where it moves (|W| above 5 % of its largest)."""
+    labels = [str(lab) for lab in c["input"].values]
+    ks = [mode_number(lab) for lab in labels]
+    W = np.asarray(c["W_dns"].values, float)
+    t = np.asarray(c["sample_time"].values, float)
+    if not all(ks) or not np.any(W):
+        ax.axis("off")
+        return
+    size = np.max(np.abs(W), axis=0)
+    moving = np.flatnonzero(size >= 0.05 * size.max())
+    pick = np.unique(np.linspace(moving[0], moving[-1], n_times).round().astype(int))
+    x = np.linspace(0.0, 1.0, 201)
+    modes = np.array([np.sin(k * np.pi * x) for k in ks])
+    for n, i in enumerate(pick):
+        ax.plot(x, W[:, i] @ modes, color=plt.cm.viridis(n / max(1, len(pick) - 1)), lw=1.2,
+                label=f"t = {t[i]:.1f}")  # fmt: skip
+    ax.axhline(0.0, color="0.6", lw=0.6)
+    ax.set_xlabel(r"$x/c$")
+    ax.set_ylabel(r"$w/c$")
+    ax.set_title(f"deflected shape, {task.replace('_', ' ')} (DNS loop)")
+    ax.legend(fontsize=7)

@@ -107,6 +107,8 @@ def main(snakemake):
         sens[f"LQG servo, {first.input} alone"] = (w, control.sensitivity(single, w))
         zs = control.control_facts(first)["rhp_zero_values"]
         sens["_limits"] = {f"z/2 ({first.input})": float(np.real(z)) / 2 for z in zs[:1]}
+        # the loop's delay bound 1/tau (the designs' bandwidth_limit)
+        sens["_limits"]["1/tau (loop delay)"] = 1.0 / control.loop_delay(c["sample_time"])
         save_table(snakemake, pd.DataFrame.from_records(rows))
         main_name, *others = list(cmps)
         extra = {f"DNS loop, {n}": cmps[n] for n in others}
