@@ -11,3 +11,5 @@ grid: {dx_min: 0.015, align_edges: false}
 solver: {viscous: explicit}
 baseflow: {local_time_step: false}
 sine: {excitation: single, fit_periods: 2}
+# the ERA orders its committed results were identified with (the default's max_order is 22)
+sysid: {max_order: 20}

@@ -62,11 +62,12 @@ maneuvers:
       mode3: {w_max: 0.00125}
 
 # ERA (flexwing.sysid.identify_pulse); order null: the smallest order whose refined pulse misfit
-# is within (1 + order_slack) x the best one. Slack 1 gives orders 18 / 18 / 15 for modes 1-3
-# (pulse e 0.25 / 0.19 / 1.86 %; on the coarse grid 20 / 20 / 19 and 0.14-0.67 %). It was
-# chosen with the zeroth-order BDIM, where the library default 3 gave mode 3 order 14 at e
-# 2.2 %, above the 1 % target.
-sysid: {order: null, order_slack: 1.0}
+# is within (1 + order_slack) x the best one, up to max_order. Slack 1 and max_order 22 give
+# orders 18 / 22 / 21 for modes 1-3 (pulse e 0.25 / 0.05 / 0.40 %, 43 / 45 / 32 s on one
+# thread); max_order 20 (the library's default, which config/coarse.yaml and converged.yaml
+# keep) gave 18 / 18 / 15 and mode 3 1.86 %, above the 1 % target. Slack 1 was chosen with the
+# zeroth-order BDIM, where the library default 3 gave mode 3 order 14 at e 2.2 %.
+sysid: {order: null, order_slack: 1.0, max_order: 22}
 
 # Lift feedback (target `control`, not in `all`): an LQG and an H-infinity servo on the reduced
 # models of every mode (control.inputs null), closed-loop DNS of a lift step, a multisine

@@ -12,3 +12,5 @@ baseflow: {local_time_step: true, residual_tol: 3.0e-6}
 # two validation frequencies per mode (the default campaign's 0.5-4 band, ends and middle)
 sine: {omega: [1.0, 4.0], excitation: single, fit_periods: 2}
 resources: {dns_threads: 1, baseflow_threads: 2}
+# the ERA orders its committed results were identified with (the default's max_order is 22)
+sysid: {max_order: 20}

@@ -161,8 +161,9 @@ def test_coarse_overlays_keep_the_previous_default_numerics(default, overlays):
     assert cfg["sine"]["excitation"] == "single" and cfg["sine"]["fit_periods"] == 2
     if alone:
         assert job_counts(cfg)["sine"] == 12
-        keys = ("modes", "mach", "pulse", "maneuvers", "sysid", "control")
+        keys = ("modes", "mach", "pulse", "maneuvers", "control")
         assert {k: cfg[k] for k in keys} == {k: default[k] for k in keys}
+        assert cfg["sysid"] == {**default["sysid"], "max_order": 20}  # its results' ERA orders
 
 
 def test_the_mach_sweep_runs_on_the_default_grid_with_one_blend_time():
