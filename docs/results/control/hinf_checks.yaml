@@ -1,17 +1,17 @@
-closed_loop_spectral_radius: 0.9999996348924478
+closed_loop_spectral_radius: 0.9999997062270177
 stable: true
-disk_gain_margin_db_mode1: 11.10870403645353
-disk_phase_margin_deg_mode1: 58.892713617547734
-disk_gain_margin_db_mode2: 9.669793494455291
-disk_phase_margin_deg_mode2: 53.63125593465213
-disk_gain_margin_db_mode3: 29.555031274817182
-disk_phase_margin_deg_mode3: 86.18722868460975
-disk_gain_margin_db_min: 9.669793494455291
-disk_phase_margin_deg_min: 53.63125593465213
-disk_gain_margin_db_output: 12.210901636358589
-disk_phase_margin_deg_output: 62.44977909602528
-S_peak: 1.3170239809896382
-S_peak_omega: 18.508917091852016
+disk_gain_margin_db_mode1: 11.099979877687824
+disk_phase_margin_deg_mode1: 58.8629689915698
+disk_gain_margin_db_mode2: 9.652179624649161
+disk_phase_margin_deg_mode2: 53.56230225266435
+disk_gain_margin_db_mode3: 29.905827741192525
+disk_phase_margin_deg_mode3: 86.33804192117111
+disk_gain_margin_db_min: 9.652179624649161
+disk_phase_margin_deg_min: 53.56230225266435
+disk_gain_margin_db_output: 12.199061183797394
+disk_phase_margin_deg_output: 62.413631855834154
+S_peak: 1.3172604567458357
+S_peak_omega: 18.385712718158448
 rhp_zeros_z: []
 rhp_zeros_s: []
 S_at_rhp_zeros: []
@@ -34,7 +34,7 @@ design:
   actuator_damping: 0.7
   design_order: 10
   delay: 0.07500000000000001
-  gamma: 0.8759014867724457
+  gamma: 0.8760575495165017
   controller_order: 13
   states:
   - k1

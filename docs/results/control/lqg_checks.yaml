@@ -1,16 +1,16 @@
-closed_loop_spectral_radius: 0.9892042123357504
+closed_loop_spectral_radius: 0.9891788758559655
 stable: true
-disk_gain_margin_db_mode1: 10.576371244539535
-disk_phase_margin_deg_mode1: 57.03041046067804
-disk_gain_margin_db_mode2: 7.742436779502394
-disk_phase_margin_deg_mode2: 45.404007196711234
-disk_gain_margin_db_mode3: 28.72642150997227
-disk_phase_margin_deg_mode3: 85.80591172218048
-disk_gain_margin_db_min: 7.742436779502394
-disk_phase_margin_deg_min: 45.404007196711234
-disk_gain_margin_db_output: 10.902912323432918
-disk_phase_margin_deg_output: 58.18423375116208
-S_peak: 1.3984607643658535
+disk_gain_margin_db_mode1: 10.546104853467682
+disk_phase_margin_deg_mode1: 56.92160335109155
+disk_gain_margin_db_mode2: 7.748639509804789
+disk_phase_margin_deg_mode2: 45.432727020779666
+disk_gain_margin_db_mode3: 28.857447355911688
+disk_phase_margin_deg_mode3: 85.86864954576556
+disk_gain_margin_db_min: 7.748639509804789
+disk_phase_margin_deg_min: 45.432727020779666
+disk_gain_margin_db_output: 10.89789331002722
+disk_phase_margin_deg_output: 58.16677552276624
+S_peak: 1.3987867147707016
 S_peak_omega: 28.76183983517848
 rhp_zeros_z: []
 rhp_zeros_s: []
@@ -33,5 +33,5 @@ design:
   - 0.24026399336904627
   - 0.22819391929587862
   - 0.04914975400976268
-  lqr_poles_max_abs: 0.9892042123357528
-  estimator_poles_max_abs: 0.9889156555721801
+  lqr_poles_max_abs: 0.989178875855966
+  estimator_poles_max_abs: 0.9881627022633552
