@@ -15,7 +15,7 @@ from flexwing.sysid.gust import identify_gust
 def _gust_record(model, dt=0.01, t_end=17.0):
     """The campaign's gust (w_g/U 0.01, 6 c, front at x = -3) at the leading edge."""
     t = np.arange(0.0, t_end + dt / 2, dt)
-    v = Gust(amplitude=0.01, length=6.0, x_start=-3.0).v(0.0, t)
+    v = Gust(amplitude=0.01, length=6.0, x_start=-3.0).at_leading_edge(t)
     return t, v, model.response(t, v)
 
 

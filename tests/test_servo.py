@@ -97,7 +97,7 @@ def test_gust_prediction_is_the_designed_loop_driven_by_the_gust_model(servo):
     t = np.arange(0.0, 40.0, DT)
     out = {}
     for length in (3.0, 30.0):
-        v = Gust(amplitude=0.01, length=length, x_start=-3.0).v(0.0, t)
+        v = Gust(amplitude=0.01, length=length, x_start=-3.0).at_leading_edge(t)
         out[length] = p = fc.gust_prediction(servo, KUSSNER, t, v)
         np.testing.assert_allclose(p["cl_open"], KUSSNER.response(t, v), rtol=0, atol=1e-15)
         cl, u = fc.simulate_loop(servo, np.zeros_like(t), p["cl_open"])

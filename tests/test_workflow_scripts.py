@@ -274,7 +274,7 @@ def test_servo_and_control_summary_scripts(tmp_path):
     gust_spec = gust_spec_of(cfg)
     truth = GustLiftModel(4.0, [0.4, 0.6], [0.3, 2.5])
     t_fine = np.arange((k.size - 1) * 5 + 1) * 0.01
-    cl_open = truth.response(t_fine, Gust(**gust_spec).v(0.0, t_fine))
+    cl_open = truth.response(t_fine, Gust(**gust_spec).at_leading_edge(t_fine))
     d = cl_open[::5]
     controllers, checks, runs = [], [], []
     for name in CONTROLLERS:

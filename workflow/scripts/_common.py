@@ -73,3 +73,21 @@ def save_table(snakemake, table) -> None:
 
     write_csv_atomic(table, snakemake.output.table)
     print(table.to_string())
+
+
+def servos_by_mach(model_paths, controller_paths) -> tuple[dict, dict]:
+    """The reduced models of a control rule's inputs superposed per Mach directory
+    (results/control/M<mach>/), and the servos keyed (Mach directory, controller): each
+    controller file with the models of its directory."""
+    from flexwing import control, rom
+    from flexwing.discrete import load_discrete
+
+    models = {}
+    for p in model_paths:
+        models.setdefault(Path(p).parent.name, []).append(rom.load_model(p))
+    models = {k: rom.combine(v) for k, v in models.items()}
+    servos = {}
+    for p in map(Path, controller_paths):
+        mach = p.parent.name
+        servos[(mach, p.stem)] = control.servo_from(load_discrete(p), models[mach])
+    return models, servos

@@ -6,10 +6,9 @@ from pathlib import Path
 
 import pandas as pd
 import xarray as xr
-from _common import logged, save_table
+from _common import logged, save_table, servos_by_mach
 
-from flexwing import control, rom
-from flexwing.discrete import load_discrete
+from flexwing import control
 
 
 def _scale(path: Path, mach_dir: Path) -> float:
@@ -25,14 +24,7 @@ def _mach_dir(path: Path) -> Path:
 def main(snakemake):
     with logged(snakemake.log[0]):
         inp = snakemake.input
-        models = {}
-        for p in inp.models:
-            models.setdefault(Path(p).parent.name, []).append(rom.load_model(p))
-        models = {k: rom.combine(v) for k, v in models.items()}
-        servos = {}
-        for p in inp.controller:
-            key = (Path(p).parent.name, Path(p).stem)
-            servos[key] = control.servo_from(load_discrete(p), models[key[0]])
+        _, servos = servos_by_mach(inp.models, inp.controller)
         opens = {}
         for p in map(Path, inp.gust_open):
             with xr.open_dataset(p) as ds:

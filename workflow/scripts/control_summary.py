@@ -10,10 +10,9 @@ import numpy as np
 import pandas as pd
 import xarray as xr
 import yaml
-from _common import logged, save_figure, save_table
+from _common import logged, save_figure, save_table, servos_by_mach
 
 from flexwing import control, plots, rom
-from flexwing.discrete import load_discrete
 from flexwing.disturbance import load_gust_model
 from flexwing.dns.boundaries import Gust
 
@@ -29,7 +28,7 @@ def _predicted(cmp, run, servo, gust_model, gust: Gust) -> dict:
     loop, `control.gust_prediction`, on the run's output times), beside the DNS: the
     prediction's columns, and its closed-loop lift in the comparison (``cl_predicted``)."""
     t = np.asarray(run["time"].values, float)
-    p = control.gust_prediction(servo, gust_model, t, gust.v(0.0, t), cmp.sizes["sample"])
+    p = control.gust_prediction(servo, gust_model, t, gust.at_leading_edge(t), cmp.sizes["sample"])
     cmp["cl_predicted"] = ("sample", p["cl_closed"],
                            {"units": "1", "long_name": "lift coefficient, predicted by the models "
                             "and the gust model"})  # fmt: skip
@@ -64,14 +63,10 @@ def main(snakemake):
         c = snakemake.params.control
         inp = snakemake.input
         # every file by its Mach directory: results/control/M<mach>/..., results/dns/M<mach>/...
-        models = {}
-        for p in inp.models:
-            models.setdefault(Path(p).parent.name, []).append(rom.load_model(p))
-        models = {k: rom.combine(v) for k, v in models.items()}
-        servos, checks = {}, {}
+        models, servos = servos_by_mach(inp.models, inp.controller)
+        checks = {}
         for ctrl_path, checks_path in zip(inp.controller, inp.checks, strict=True):
             key = (Path(ctrl_path).parent.name, Path(ctrl_path).stem)
-            servos[key] = control.servo_from(load_discrete(ctrl_path), models[key[0]])
             checks[key] = yaml.safe_load(open(checks_path))
         gusts = {}
         for p in inp.gust_open:

@@ -18,7 +18,7 @@ def main(snakemake):
             run = ds.load()
         t = np.asarray(run["time"].values, float)
         cl = np.asarray(run["cl"].values, float)
-        v = gust.v(0.0, t)  # the frozen gust at the leading edge
+        v = gust.at_leading_edge(t)
         model = identify_gust(t, v, cl)
         attr = lambda name: {"units": "1", "long_name": name}  # noqa: E731
         data = xr.Dataset(

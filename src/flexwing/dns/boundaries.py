@@ -62,6 +62,11 @@ class Gust:
             inside, 0.5 * self.amplitude * (1.0 - np.cos(2.0 * np.pi * xi / self.length)), 0.0
         )
 
+    def at_leading_edge(self, t) -> np.ndarray:
+        """v_g at the plate's leading edge (x = 0) at the time(s) t: the input of the gust's
+        lift model (`flexwing.disturbance`)."""
+        return self.v(0.0, t)
+
     def target_change(self, x, t: float, rho_inf: float) -> np.ndarray:
         """(2, nx): the sponge target's change in y momentum and energy at time t."""
         vg = self.v(x, t)
