@@ -13,7 +13,7 @@ the campaign measured on the default grid (numba compilation, ERA, figures).
 
 Usage:
   python benchmarks/grid_cost.py --grid 200,160,0.015 --grid 200,160,0.004,align \
-      [--rkl2] [--step-independent] [--cores 2] [--fixed-s 110] [--baseflow-s 47]
+      [--rkl2 [--rebalanced]] [--step-independent] [--cores 2] [--fixed-s 110] [--baseflow-s 47]
 Last line per grid: RESULT grid=... dt=... ms_per_step=... ms_per_step_moving=...
 campaign_min_single=... campaign_min_multisine=...
 """
@@ -74,6 +74,7 @@ def main(argv=None):
     ap.add_argument("--grid", action="append", required=True, help="nx,ny,dx_min[,align]")
     ap.add_argument("--rkl2", action="store_true")
     ap.add_argument("--step-independent", action="store_true")
+    ap.add_argument("--rebalanced", action="store_true", help="RKL2 with the rebalanced split")
     ap.add_argument("--cores", type=int, default=2)
     ap.add_argument("--steps", type=int, default=40)
     ap.add_argument("--fixed-s", type=float, default=110.0, help="compilation, ERA, figures")
@@ -87,6 +88,8 @@ def main(argv=None):
         solver["viscous"] = "rkl2"
     if args.step_independent:
         solver["step_independent"] = True
+    if args.rebalanced:
+        solver["split"] = "rebalanced"
     for spec in args.grid:
         parts = spec.split(",")
         grid = {"nx": int(parts[0]), "ny": int(parts[1]), "dx_min": float(parts[2])}

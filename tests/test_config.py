@@ -324,6 +324,7 @@ def test_wildcard_lookup_refuses_unknown_tags(default):
         ({"thickness_trend": {"studies": ["consistent"]}}, "studies"),
         ({"control": {"gust": {"x_start": 0.0}}}, "x_start"),  # the front on the plate at t = 0
         ({"control": {"amplitudes": [0]}}, "amplitudes"),
+        ({"solver": {"split": "lie"}}, "solver.split"),
     ],
 )
 def test_schema_rejects_bad_edits(override, key):
@@ -344,6 +345,7 @@ def test_schema_rejects_bad_edits(override, key):
         ({"steady_lift": {"studies": ["nowhere"]}}, "steady_lift.studies"),
         ({"thickness_trend": {"studies": ["consistent", "nowhere"]}}, "thickness_trend.studies"),
         ({"control": {"gust": {"t_end": 9.0}}}, "control.gust.t_end"),  # the gust leaves at 10
+        ({"solver": {"viscous": "explicit", "split": "rebalanced"}}, "solver.split"),
     ],
 )
 def test_cross_key_checks_name_the_key(override, key):

@@ -248,3 +248,131 @@ def test_rkl2_pulse_matches_the_explicit_run_and_neither_moves_with_the_step(tmp
         print(f"{name}: L2 {err:.2e}, peak {cl[name][peak] / ref[peak] - 1:+.2e}")
         assert err < tol
         assert cl[name][peak] == pytest.approx(ref[peak], rel=tol)
+
+
+SCHEMES = {  # explicit viscous terms, RKL2 Strang-split, RKL2 with the rebalanced split
+    "explicit": {},
+    "strang": {"viscous": "rkl2"},
+    "rebalanced": {"viscous": "rkl2", "split": "rebalanced"},
+}
+
+
+def _steady_plate(tmp_path, n_converge=5000):
+    """The plate at rest on a small acoustic-limited grid (dx_min 0.04: the explicit step is
+    also stable at RKL2's acoustic step), marched with global explicit steps from its base flow
+    until a step leaves it in place to round-off; returns the state and a solver factory."""
+    from flexwing.dns.io import read_baseflow
+    from flexwing.dns.run import run_baseflow
+    from flexwing.dns.setup import build_solver
+
+    grid, out = (64, 56, 0.04, 10.0), {"t_end": 1.0, "dt_output": 0.01}
+    base = tmp_path / "base.nc"
+    run_baseflow(validate_case(_plate_case(*grid, {}, residual=1e-6, **out)), base)
+
+    def solver(**time):
+        s = build_solver(validate_case(_plate_case(*grid, {}, **out, **time)))
+        s.q[:] = read_baseflow(base, s.gas)[0]
+        return s
+
+    s = solver()
+    dt = s.stable_dt()
+    for _ in range(n_converge):
+        s.step(dt)
+    return s.q.copy(), dt, solver
+
+
+def test_rebalanced_split_keeps_the_explicit_steady_state(tmp_path):
+    """time.split: rebalanced, from a steady state of the explicit scheme (the plate at rest:
+    in its blend band the viscous terms and the blend's relaxation are large and opposite).
+    The balance starts at c = -L(q): the first viscous half-step then leaves q in place to
+    round-off (reference: exactly in place). One step of each scheme at the same dt: the
+    explicit step leaves q in place (its residual, round-off). The Strang split moves it (its
+    fixed point differs: the body acts in the inviscid part only, and the second viscous
+    half-step meets the unblended RK4 state). The rebalanced split moves it by less than a
+    fifth of that: what is left is the filter's share of the balance (the RK4 stages of a
+    steady state differ from it by the filter's increment, and the split freezes L at q).
+    Measured: explicit 1e-14, Strang 1.24e-3, rebalanced 1.28e-4 (max |rho u, rho v|)."""
+    q, dt, solver = _steady_plate(tmp_path)
+    r = solver(viscous="rkl2", split="rebalanced")
+    r.q[:] = q
+    bal = r._rebalance()
+    r._rkl2(0.5 * dt, r.rkl_stage_count(0.5 * dt), bal)
+    scale = np.abs(q[1:3]).max()
+    assert np.abs(r.q - q).max() <= 1e-12 * scale
+    np.testing.assert_array_equal(bal[0][0], 0.0)  # no balance on the density
+
+    moved = {}
+    for name, time in SCHEMES.items():
+        s = solver(**time)
+        s.q[:] = q
+        assert s.stable_dt() >= 0.99 * dt  # stable for each scheme (acoustic-limited grid)
+        s.step(dt)
+        moved[name] = np.abs(s.q[1:3] - q[1:3]).max()
+    print({k: f"{v:.3e}" for k, v in moved.items()})
+    assert moved["explicit"] <= 1e-12 * scale
+    assert moved["rebalanced"] < 0.2 * moved["strang"]
+
+
+def test_rebalanced_split_resumes_bit_for_bit(tmp_path):
+    """The balance is part of the state: a solver restored from q, t and `split_state` after
+    n steps continues exactly as the uninterrupted one (what a checkpoint resume relies on)."""
+    q, _, solver = _steady_plate(tmp_path, n_converge=0)
+    time = {"viscous": "rkl2", "split": "rebalanced"}
+
+    def steps(s, n):
+        for _ in range(n):
+            s.step(s.stable_dt())
+
+    a = solver(**time)
+    steps(a, 30)
+    saved = {k: v.copy() for k, v in a.split_state().items()}
+    assert set(saved) == {"balance"}
+    b, c = solver(**time), solver(**time)  # c: restored without the balance
+    for s in (b, c):
+        s.q[:], s.t = a.q, a.t
+    b.restore_split_state(saved)
+    for s in (a, b, c):
+        steps(s, 20)
+    np.testing.assert_array_equal(a.q, b.q)
+    assert np.abs(c.q - a.q).max() > 0.0  # the balance matters: this test can fail
+    assert solver().split_state() == {}
+
+
+@pytest.mark.physics
+def test_rebalanced_rkl2_pulse_matches_the_explicit_run_on_a_viscous_limited_grid(tmp_path):
+    """The mode-1 pulse on 160 x 128 (dx_min 0.005, to t = 2), where the explicit step is
+    viscous-limited (7 680 steps against RKL2's 3 520): RKL2 with the rebalanced split against
+    the fully explicit run at its own stable step, C_L(t) within the 0.5 % target (L2 over the
+    record, and at the peak), and closer than the Strang split. Measured: rebalanced 0.43 %
+    (L2), -0.25 % (peak); Strang 0.59 %, -0.21 %. (On the converged profile's grid, lean s2,
+    to t = 3: 0.18 % against 0.69 %; docs/dns.md.)"""
+    from flexwing.dns.run import run_baseflow, run_forced
+
+    grid = (160, 128, 0.005, 6.0)
+    pulse = {"mode1": {"kind": "linear_ramp", "w_max": 0.0017453, "a": 100.0, "t1": 0.05,
+                       "t2": 0.06}}  # fmt: skip
+    out = {"t_end": 2.0, "dt_output": 0.01, "dt_output_fine": 0.002, "t_fine": 0.4}
+    base = tmp_path / "base.nc"
+    run_baseflow(validate_case(_plate_case(*grid, {}, residual=1e-4, **out)), base)
+    cl = {}
+    for name, time in SCHEMES.items():
+        case = validate_case(_plate_case(*grid, pulse, **out, **time))
+        cl[name] = run_forced(case, tmp_path / f"{name}.nc", base)["cl"].values
+    ref = cl["explicit"]
+    peak = int(np.argmax(np.abs(ref)))
+    err = {k: np.linalg.norm(cl[k] - ref) / np.linalg.norm(ref) for k in ("strang", "rebalanced")}
+    print({k: f"L2 {v:.2e}, peak {cl[k][peak] / ref[peak] - 1:+.2e}" for k, v in err.items()})
+    assert err["rebalanced"] < 5e-3
+    assert cl["rebalanced"][peak] == pytest.approx(ref[peak], rel=5e-3)
+    assert err["rebalanced"] < err["strang"]
+
+
+def test_a_split_needs_rkl2_and_strang_is_dropped_from_the_case():
+    """time.split names how RKL2 is split: refused, naming the key, without RKL2; "strang" (the
+    default) is dropped so that the keys of earlier runs do not change."""
+    from flexwing.dns.case import CaseError
+
+    with pytest.raises(CaseError, match="time.split"):
+        validate_case(_plate_case(64, 56, 0.04, 10.0, {}, split="rebalanced"))
+    case = validate_case(_plate_case(64, 56, 0.04, 10.0, {}, viscous="rkl2", split="strang"))
+    assert "split" not in case["time"]

@@ -186,7 +186,7 @@ def _time(config: Mapping, t_end: float, dt_output: float) -> dict:
     return {
         "t_end": float(t_end),
         "dt_output": float(dt_output),
-        **_given(config["solver"], ("cfl", "fourier", "viscous")),
+        **_given(config["solver"], ("cfl", "fourier", "viscous", "split")),
     }
 
 

@@ -241,6 +241,9 @@ def check_config(config: Mapping) -> list[str]:
             f"pulse.dt_output_fine = {p['dt_output_fine']} is longer than the pulse "
             f"(t2 - t1 = {p['t2'] - p['t1']:g}): the fast response will be undersampled"
         )
+    sv = config["solver"]
+    if sv.get("split", "strang") != "strang" and sv.get("viscous", "explicit") != "rkl2":
+        raise ConfigError("solver.split", f"{sv['split']!r} splits RKL2: needs solver.viscous rkl2")
     s = config["sine"]
     if s["amplitude"] == 0:
         raise ConfigError("sine.amplitude", "must be non-zero")

@@ -155,6 +155,13 @@ properties:
           the viscous and heat-conduction terms: in the RK4 step (explicit, step bounded by the
           viscous limit too) or Strang-split and super-time-stepped by RKL2 (only the acoustic
           limit bounds the step; docs/dns.md); unset means explicit
+      split:
+        enum: [strang, rebalanced]
+        description: >-
+          how RKL2 is split from the rest of the step: Strang, or Strang rebalanced (a balance
+          added to the viscous part and subtracted from the rest, so that at a steady state each
+          part is at rest and the steady state is the unsplit scheme's; docs/dns.md); needs
+          viscous rkl2; unset means strang
       filter_sigma: {type: number, minimum: 0, maximum: 1, description: "strength of the 6th-order filter applied once per step"}
       sponge_width: {type: number, minimum: 0, description: "far-field sponge, in chords"}
       sponge_strength: {type: number, minimum: 0, description: "far-field sponge relaxation rate (U/c)"}

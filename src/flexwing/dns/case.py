@@ -161,6 +161,10 @@ CASE_SCHEMA = {
                 # default and dropped when explicit, so that the keys of earlier runs (base
                 # flows, checkpoints) do not change
                 "viscous": {"enum": ["explicit", "rkl2"]},
+                # how RKL2 is split from the rest: Strang, or Strang rebalanced so that each
+                # part is at rest at a steady state (`solver.Solver`); rkl2 only, dropped when
+                # strang, as viscous
+                "split": {"enum": ["strang", "rebalanced"]},
             },
             "default": {},
         },
@@ -276,6 +280,10 @@ def validate_case(case: dict) -> dict:
         del g["align_edges"]
     if data["time"].get("viscous") == "explicit":
         del data["time"]["viscous"]
+    if data["time"].get("split") == "strang":
+        del data["time"]["split"]
+    if "split" in data["time"] and data["time"].get("viscous") != "rkl2":
+        raise CaseError("case key 'time.split': a split needs time.viscous rkl2")
     if data["numerics"].get("step_independent") is False:
         del data["numerics"]["step_independent"]
     ey = g["extent_y"] or g["extent"]

@@ -192,8 +192,36 @@ def sponge_source(out, acc, sigx, sigy, src, c_stage, c_acc, mode):
 
 
 @njit(parallel=True, **_OPTS)
+def take_substep(q, new, d_a):
+    """The end of a viscous sub-step of the rebalanced split: d_a += new - q, then q = new
+    (one pass instead of three)."""
+    nx, ny = q.shape[1], q.shape[2]
+    for i in prange(nx):
+        for m in range(4):
+            for j in range(ny):
+                d_a[m, i, j] += new[m, i, j] - q[m, i, j]
+                q[m, i, j] = new[m, i, j]
+
+
+@njit(parallel=True, **_OPTS)
+def rebalance(c, q, q_start, d_a, dt):
+    """The rebalanced split's balance for the next step (Speth, Green, MacNamara & Strang, SIAM
+    J. Numer. Anal. 51, 2013) from this step's increments: c += (d_B - d_A) / (2 dt), with d_A
+    the change over the viscous sub-steps (their source c included) and d_B = q - q_start - d_A
+    the rest's, at nodes 2..n-3 (rows 1-3; the density has no viscous part). At a steady state
+    d_A = d_B = 0: each part of the split then leaves it in place, so the split's steady state is
+    the unsplit scheme's, whatever the step."""
+    nx, ny = q.shape[1], q.shape[2]
+    h = 0.5 / dt
+    for i in prange(2, nx - 2):
+        for m in range(1, 4):
+            for j in range(2, ny - 2):
+                c[m, i, j] += h * (q[m, i, j] - q_start[m, i, j] - 2.0 * d_a[m, i, j])
+
+
+@njit(parallel=True, **_OPTS)
 def rhs_stage(q, prim, dy, out, q0, acc, ix, iy, sx, sy, sigx, sigy, qinf, mu, kappa,
-              c_stage, c_acc, mode, tau=None):  # fmt: skip
+              c_stage, c_acc, mode, tau=None, balance=None):  # fmt: skip
     """The right-hand side r = dq/dt of the stage state q, fused with its RK4 update.
 
     r = -(F_x + G_y) + viscous + heat conduction - sigma (q - q_inf) at nodes 2..n-3 (0 on the
@@ -203,7 +231,9 @@ def rhs_stage(q, prim, dy, out, q0, acc, ix, iy, sx, sy, sigx, sigy, qinf, mu, k
       RK_MIDDLE  acc += c_acc r,      out = q0 + c_stage r
       RK_LAST    out = acc + c_acc r
     mu = kappa = None compiles the inviscid specialisation (no viscous or heat-conduction terms:
-    the RK4 part of an RKL2-split step); numba prunes the branch as for tau.
+    the RK4 part of an RKL2-split step); numba prunes the branch as for tau. `balance`
+    (4, nx, ny), with the inviscid specialisation only: the rebalanced split's c, subtracted
+    from r in rows 1-3 (`Solver`); None compiles the specialisation without it.
     With `tau` (an (nx, ny) field of local time steps) every r is scaled by tau[i, j]: c_stage and
     c_acc are then the RK4 fractions of the step (1/2, 1/6, ...), the local time stepping of
     steady runs.  tau=None compiles a separate specialisation without the field (numba prunes
@@ -272,6 +302,10 @@ def rhs_stage(q, prim, dy, out, q0, acc, ix, iy, sx, sy, sigx, sigy, qinf, mu, k
                 out[1, i, j] = -cx * f1 - cy * g1 - sg * (q[1, i, j] - qinf[1])
                 out[2, i, j] = -cx * f2 - cy * g2 - sg * (q[2, i, j] - qinf[2])
                 out[3, i, j] = -cx * f3 - cy * g3 - sg * (q[3, i, j] - qinf[3])
+                if balance is not None:
+                    out[1, i, j] -= balance[1, i, j]
+                    out[2, i, j] -= balance[2, i, j]
+                    out[3, i, j] -= balance[3, i, j]
             else:
                 u0, v0, div_tx, div_ty, phi, heat = _viscous_terms(
                     prim, dy, i, j, a, b, d, e, ja, jb, jd, je, cx, cxx, csx, cy, cyy, csy, mu,
@@ -326,7 +360,7 @@ RKL_FIRST, RKL_NEXT = 0, 1
 
 @njit(parallel=True, **_OPTS)
 def viscous_stage(prim, dy, out, y0, y1, y2, l0, ix, iy, sx, sy, mu, kappa,
-                  c_mu, c_nu, c_l, c_l0, mode):  # fmt: skip
+                  c_mu, c_nu, c_l, c_l0, mode, src=None):  # fmt: skip
     """One stage of RKL2 super-time-stepping (Meyer, Balsara & Aslam, JCP 257, 2014) on the
     viscous and heat-conduction terms L alone (momentum and energy; the density is unchanged),
     L evaluated on the state Y_{j-1} whose primitives and y-derivatives are prim, dy:
@@ -337,6 +371,8 @@ def viscous_stage(prim, dy, out, y0, y1, y2, l0, ix, iy, sx, sy, mu, kappa,
     with y0 = Y0, y1 = Y_{j-1}, y2 = Y_{j-2} (c_l = mu~_j tau, c_l0 = gamma~_j tau). L = 0 on the
     two held edge layers, which keep Y0. `out` must not alias y0, y1, y2 or l0 (L is formed in
     it first).
+    `src` (4, nx, ny), rows 1-3: a source held constant over the sub-step, L + src in place of L
+    (the balance of the rebalanced split, `Solver`); None compiles the plain specialisation.
     """
     nx, ny = y0.shape[1], y0.shape[2]
     k12 = 1.0 / 12.0
@@ -369,6 +405,9 @@ def viscous_stage(prim, dy, out, y0, y1, y2, l0, ix, iy, sx, sy, mu, kappa,
             out[0, i, j] = y0[0, i, j]
         # the stage update of row i, L sitting in out[1:4, i] (branch-free loops that vectorise)
         for m in range(1, 4):
+            if src is not None:
+                for j in range(_U2, uint64(ny) - _U2):
+                    out[m, i, j] += src[m, i, j]
             if mode == RKL_FIRST:
                 for j in range(_U2, uint64(ny) - _U2):
                     r = out[m, i, j]

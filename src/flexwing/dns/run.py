@@ -121,6 +121,7 @@ def _common_attrs(case: dict, solver) -> dict:
         cfl=case["time"]["cfl"],
         fourier=case["time"]["fourier"],
         viscous_scheme=case["time"].get("viscous", "explicit"),
+        viscous_split=case["time"].get("split", "strang"),
         step_independent=int(case["numerics"].get("step_independent", False)),
         blend_time=solver.blend_time,
         case_yaml=case_yaml(case),
@@ -485,6 +486,7 @@ def run_forced(case: dict, out, baseflow, *, log=None, checkpoint_path=None, con
             k = int(c["k"])
             cl[:k], cd[:k], mb[:k] = c["cl"][:k], c["cd"][:k], c["mb"][:k]
             dt_min, dt_max, wall_before = float(c["dt_min"]), float(c["dt_max"]), float(c["wall"])
+            solver.restore_split_state(c)
             if loop is not None:
                 loop.restore(c)
             _say(
@@ -541,7 +543,7 @@ def run_forced(case: dict, out, baseflow, *, log=None, checkpoint_path=None, con
                 step=np.array(solver.step_count), k=np.array(k), cl=cl, cd=cd, mb=mb,
                 dt_min=np.array(dt_min), dt_max=np.array(dt_max),
                 wall=np.array(wall_before + _time.perf_counter() - wall0),
-                **({} if loop is None else loop.state()),
+                **solver.split_state(), **({} if loop is None else loop.state()),
             )  # fmt: skip
             last_ckpt = _time.perf_counter()
     wall = wall_before + _time.perf_counter() - wall0

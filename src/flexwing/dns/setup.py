@@ -52,6 +52,7 @@ def build_solver(case: dict, *, with_inputs: bool = True, q=None, t: float = 0.0
         cfl=tm["cfl"],
         fourier=tm["fourier"],
         viscous=tm.get("viscous", "explicit"),
+        split=tm.get("split", "strang"),
         step_independent=n.get("step_independent", False),
         gust=Gust(**case["gust"]) if "gust" in case else None,
         q=q,

@@ -9,7 +9,10 @@ integrated by RKL2 super-time-stepping (Meyer, Balsara & Aslam 2014): half a ste
 RK4 step of the inviscid terms (and the sponge), half a step of RKL2, the filter, the blend.
 The RKL2 stages are not blended (`_rkl2`). The number of RKL2 stages s (odd, >= 3) is the
 smallest with tau <= tau_FE (s^2 + s - 2) / 4, tau_FE the forward-Euler step of the viscous
-operator, so only the acoustic limit bounds dt.
+operator, so only the acoustic limit bounds dt. `split="rebalanced"`: the same parts with a
+balance c added to the viscous one and subtracted from the inviscid one, updated from each
+step's increments (Speth, Green, MacNamara & Strang 2013; `kernels.rebalance`), and the second
+RKL2 half after the blend: each part is then at rest at a steady state (docs/dns.md).
 
 Stability limits (measured on the current state every step, so a diverging run is caught):
   acoustic   dt * max[(|u|+a)/dx + (|v|+a)/dy] <= cfl      (RK4 + 4th-order D1: about 2.06)
@@ -50,6 +53,7 @@ FOURIER_LIMIT = 0.52  # RK4 with the narrow 4th-order D2 (2.785/5.333)
 FE_FOURIER_LIMIT = 0.375  # forward Euler with the narrow 4th-order D2: 2 / (16/3)
 REF_CFL, REF_FOURIER = 1.2, 0.4  # the defaults: they set the step-independent blend's time scale
 VISCOUS_SCHEMES = ("explicit", "rkl2")
+SPLITS = ("strang", "rebalanced")  # how the RKL2 part is split from the rest
 
 
 def rkl2_stages(tau_ratio: float) -> int:
@@ -111,6 +115,7 @@ class Solver:
         fourier: float = 0.4,
         viscous: str = "explicit",
         step_independent: bool = False,
+        split: str = "strang",
         gust: Gust | None = None,
         q: np.ndarray | None = None,
         t: float = 0.0,
@@ -124,6 +129,10 @@ class Solver:
         if viscous not in VISCOUS_SCHEMES:
             raise ValueError(f"viscous must be one of {VISCOUS_SCHEMES}, got {viscous!r}")
         self.viscous = viscous
+        if split not in SPLITS:
+            raise ValueError(f"split must be one of {SPLITS}, got {split!r}")
+        self.split = split
+        self._balance = None  # the rebalanced split's balance c and d_A (`_rebalance`)
         self.rkl_stages_max = 0  # largest RKL2 stage count used (0: explicit)
         self._rv = None  # the viscous rate of the last stability scan
         self.sigx, self.sigy = sponge_field(grid, sponge_width, sponge_strength)
@@ -337,16 +346,17 @@ class Solver:
             tau[i0:i1, j0:j1] = dt
         return dt, tau
 
-    def _stage(self, q_in, out, dt_stage, dt_acc, mode, tau, mu, kappa, t_stage) -> None:
+    def _stage(self, q_in, out, dt_stage, dt_acc, mode, tau, mu, kappa, t_stage, balance=None):
         """Right-hand side of q_in at time t_stage fused with its RK4 update into out
-        (kernels.rhs_stage; with a gust, the sponge's pull toward it, kernels.sponge_source)."""
+        (kernels.rhs_stage; with a gust, the sponge's pull toward it, kernels.sponge_source;
+        `balance`: the rebalanced split's c, subtracted from the inviscid r)."""
         g, gas = self.grid, self.gas
         K.primitives(q_in, self._prim, gas.gamma - 1.0, gas.R)
         if mu is not None:  # the inviscid specialisation reads no y-derivatives
             K.y_derivatives(self._prim, self._dy, g.iy)
         K.rhs_stage(
             q_in, self._prim, self._dy, out, self.q, self._acc, g.ix, g.iy, g.sx, g.sy,
-            self.sigx, self.sigy, self.q_inf, mu, kappa, dt_stage, dt_acc, mode, tau,
+            self.sigx, self.sigy, self.q_inf, mu, kappa, dt_stage, dt_acc, mode, tau, balance,
         )  # fmt: skip
         if self.gust is not None:
             src = self.gust.target_change(g.x, t_stage, float(self.q_inf[0]))
@@ -361,15 +371,19 @@ class Solver:
         With `tau` (`local_time_steps`) each node advances by its own tau[i, j], and the time
         by dt, the step of the body's nodes (a steady body: the blends use its time)."""
         t = self.t
-        if self.step_independent:  # the first-order blend's derivatives come from here
-            if self._start is None:
+        split = self.viscous == "rkl2" and tau is None
+        bal = self._rebalance() if split and self.split == "rebalanced" else None
+        if self.step_independent or bal is not None:  # the step's start state
+            if self._start is None:  # (the first-order blend's derivatives come from here)
                 self._start = np.empty_like(self.q)
             self._start[:] = self.q
-        if self.viscous == "rkl2" and tau is None:
+        if split:
             s = self.rkl_stage_count(0.5 * dt)
-            self._rkl2(0.5 * dt, s)
-            full = self._rk4(dt, t, None, None, None)  # the inviscid specialisation of rhs_stage
-            self._rkl2(0.5 * dt, s)
+            self._rkl2(0.5 * dt, s, bal)
+            # the inviscid specialisation of rhs_stage
+            full = self._rk4(dt, t, None, None, None, None if bal is None else bal[0])
+            if bal is None:
+                self._rkl2(0.5 * dt, s)
         else:
             full = self._rk4(dt, t, tau, self.gas.mu, self.gas.kappa)
         q, b = self.q, self._b
@@ -380,6 +394,10 @@ class Solver:
             K.filter_x(q, b, sigma)
             K.filter_y(b, q, sigma)
         self.apply_body(q, t + dt, full, dt)
+        if bal is not None:  # the second half after the blend (so that at a steady state it
+            # meets the blended state, which the balance holds in place; not the RK4 stage)
+            self._rkl2(0.5 * dt, s, bal)
+            K.rebalance(bal[0], q, self._start, bal[1], dt)
         if self.gust is not None:
             self._gust_edges(t + dt)
         self.t = t + dt
@@ -412,22 +430,24 @@ class Solver:
             for i in (0, 1, -2, -1):
                 q[m, i, :] = row[i]
 
-    def _rk4(self, dt: float, t: float, tau, mu: float, kappa: float):
+    def _rk4(self, dt: float, t: float, tau, mu: float, kappa: float, balance=None):
         """The four RK4 stages from q at time t into q, each blended at its time (viscosity mu
-        and conductivity kappa: the gas's, or None for the inviscid part of a split step).
+        and conductivity kappa: the gas's, or None for the inviscid part of a split step;
+        `balance`: the rebalanced split's c, subtracted in every stage).
         Returns the blend geometry at t + dt (for the step's last blend)."""
         q, b, c = self.q, self._b, self._c
         # the body geometry of the two stage times first: the kernels then follow each other
         # without Python work in between, so that OpenMP's worker threads never fall asleep
         half, full = self._geometry(t + 0.5 * dt), self._geometry(t + dt)
         h = 1.0 if tau is not None else dt  # the RK4 fractions scale tau, or dt
-        self._stage(q, b, 0.5 * h, h / 6.0, K.RK_FIRST, tau, mu, kappa, t)
+        bal = balance
+        self._stage(q, b, 0.5 * h, h / 6.0, K.RK_FIRST, tau, mu, kappa, t, bal)
         self.apply_body(b, t + 0.5 * dt, half, 0.5 * dt)
-        self._stage(b, c, 0.5 * h, h / 3.0, K.RK_MIDDLE, tau, mu, kappa, t + 0.5 * dt)
+        self._stage(b, c, 0.5 * h, h / 3.0, K.RK_MIDDLE, tau, mu, kappa, t + 0.5 * dt, bal)
         self.apply_body(c, t + 0.5 * dt, half, 0.5 * dt)
-        self._stage(c, b, h, h / 3.0, K.RK_MIDDLE, tau, mu, kappa, t + 0.5 * dt)
+        self._stage(c, b, h, h / 3.0, K.RK_MIDDLE, tau, mu, kappa, t + 0.5 * dt, bal)
         self.apply_body(b, t + dt, full, dt)
-        self._stage(b, q, 0.0, h / 6.0, K.RK_LAST, tau, mu, kappa, t + dt)
+        self._stage(b, q, 0.0, h / 6.0, K.RK_LAST, tau, mu, kappa, t + dt, bal)
         return full
 
     def rkl_stage_count(self, tau: float) -> int:
@@ -448,7 +468,37 @@ class Solver:
             raise DivergenceError(self.describe_failure("non-finite or non-physical state"))
         self._rv = rv
 
-    def _rkl2(self, tau: float, s: int) -> None:
+    def _rebalance(self):
+        """The rebalanced split's state (c, d_A): the balance c, added to the viscous part and
+        subtracted from the rest, and the viscous sub-steps' increment d_A of this step (zeroed
+        here, at the step's start). c starts as -L(q) of the first step's state: at a steady
+        state (a base flow) the viscous part is then at rest from the first step on.
+        `kernels.rebalance` updates c at the step's end."""
+        if self._balance is None:
+            g, gas = self.grid, self.gas
+            c, d_a = np.zeros_like(self.q), np.zeros_like(self.q)
+            K.primitives(self.q, self._prim, gas.gamma - 1.0, gas.R)
+            K.y_derivatives(self._prim, self._dy, g.iy)
+            K.viscous_stage(
+                self._prim, self._dy, self._b, self.q, self.q, self.q, d_a, g.ix, g.iy, g.sx,
+                g.sy, gas.mu, gas.kappa, 0.0, 0.0, 0.0, 0.0, K.RKL_FIRST,
+            )  # fmt: skip
+            c[1:] = -d_a[1:]  # L(q) in rows 1-3 (0 on the held edges); the density has none
+            self._balance = (c, d_a)
+        self._balance[1][:] = 0.0
+        return self._balance
+
+    def split_state(self) -> dict:
+        """The state a step carries besides q and t (the rebalanced split's balance c), for a
+        checkpoint: {} when there is none."""
+        return {} if self._balance is None else {"balance": self._balance[0]}
+
+    def restore_split_state(self, saved) -> None:
+        """Restore what `split_state` saved (a mapping; no "balance": nothing to restore)."""
+        if "balance" in saved:
+            self._balance = (np.array(saved["balance"], dtype=np.float64), np.zeros_like(self.q))
+
+    def _rkl2(self, tau: float, s: int, balance=None) -> None:
         """s stages of RKL2 on the viscous terms from q over tau, into q. The stages are not
         blended: the body acts through the blends of the inviscid RK4 stages and the step's
         last blend. (Blending RKL2's internal stages, which are extrapolations with weights
@@ -460,6 +510,7 @@ class Solver:
             self._rkl = [np.empty_like(self.q) for _ in range(4)]
         y0, (a, b, c, l0) = self.q, self._rkl
         bufs = (a, b, c)
+        src = None if balance is None else balance[0]
         coef = rkl2_coefficients(s)
         prev2, prev1 = y0, y0
         for j, (mu, nu, mu_t, gamma_t, _) in enumerate(coef, start=1):
@@ -469,10 +520,13 @@ class Solver:
             K.viscous_stage(
                 self._prim, self._dy, out, y0, prev1, prev2, l0, g.ix, g.iy, g.sx, g.sy,
                 gas.mu, gas.kappa, mu, nu, mu_t * tau, gamma_t * tau,
-                K.RKL_FIRST if j == 1 else K.RKL_NEXT,
+                K.RKL_FIRST if j == 1 else K.RKL_NEXT, src,
             )  # fmt: skip
             prev2, prev1 = prev1, out
-        y0[:] = prev1
+        if balance is not None:  # this sub-step's increment, into d_A
+            K.take_substep(y0, prev1, balance[1])
+        else:
+            y0[:] = prev1
 
     # ------------------------------------------------------------------ diagnostics
     def forces(self) -> tuple[float, float]:
