@@ -5,12 +5,12 @@
 # on each edge and the surfaces 2 cells from the centre line. Its steady lift is within 1 % of
 # the converged values for modes 1 and 2 and 4 % for mode 3 (docs/validation.md).
 # Time stepping: RKL2 super-time-stepping of the viscous terms (the explicit viscous limit is
-# about a fifth of the acoustic one here) and the step-independent blend (docs/dns.md).
+# about a fifth of the acoustic one here) with the rebalanced split (within 0.2 % of the
+# explicit scheme's pulse here, against 0.7 % for the Strang split) and the step-independent
+# blend (docs/dns.md).
 grid: {extent: 30.0, nx: 207, ny: 166, dx_min: 0.0020713292, align_edges: true}
-solver: {viscous: rkl2, step_independent: true}
+solver: {viscous: rkl2, split: rebalanced, step_independent: true}
 baseflow: {local_time_step: true, residual_tol: 3.0e-6}
 # two validation frequencies per mode (the default campaign's 0.5-4 band, ends and middle)
 sine: {omega: [1.0, 4.0], excitation: single, fit_periods: 2}
 resources: {dns_threads: 1, baseflow_threads: 2}
-# the ERA orders its committed results were identified with (the default's max_order is 22)
-sysid: {max_order: 20}
