@@ -222,6 +222,24 @@ def test_step_independent_steady_lift_does_not_move_when_the_step_is_halved(
         assert b / a - 1 > 3 * 3e-3
 
 
+def _mode1_pulse_lifts(tmp_path, grid, t_end, schemes) -> dict:
+    """C_L(t) of the mode-1 pulse (Brunton's ramp) on `grid` (nx, ny, dx_min, extent) to t_end
+    from one base flow, per scheme (name -> the case's time block), with the step-independent
+    blend."""
+    from flexwing.dns.run import run_baseflow, run_forced
+
+    pulse = {"mode1": {"kind": "linear_ramp", "w_max": 0.0017453, "a": 100.0, "t1": 0.05,
+                       "t2": 0.06}}  # fmt: skip
+    out = {"t_end": t_end, "dt_output": 0.01, "dt_output_fine": 0.002, "t_fine": 0.4}
+    base = tmp_path / "base.nc"
+    run_baseflow(validate_case(_plate_case(*grid, {}, residual=1e-4, **out)), base)
+    cl = {}
+    for name, time in schemes.items():
+        case = validate_case(_plate_case(*grid, pulse, **out, **time))
+        cl[name] = run_forced(case, tmp_path / f"{name}.nc", base)["cl"].values
+    return cl
+
+
 @pytest.mark.physics
 def test_rkl2_pulse_matches_the_explicit_run_and_neither_moves_with_the_step(tmp_path):
     """The mode-1 pulse (Brunton's ramp, to t = 3) with the step-independent blend: RKL2 (the
@@ -229,18 +247,8 @@ def test_rkl2_pulse_matches_the_explicit_run_and_neither_moves_with_the_step(tmp
     own stable step, C_L(t) within 0.5 % (L2 over the record, and at the peak); the explicit
     run with half the step within 0.3 %. Measured on 96 x 80 (dx_min 0.02): RKL2 0.24 % (L2),
     0.03 % (peak); half step 0.03 %."""
-    from flexwing.dns.run import run_baseflow, run_forced
-
-    grid = (96, 80, 0.02, 6.0)
-    pulse = {"mode1": {"kind": "linear_ramp", "w_max": 0.0017453, "a": 100.0, "t1": 0.05,
-                       "t2": 0.06}}  # fmt: skip
-    out = {"t_end": 3.0, "dt_output": 0.01, "dt_output_fine": 0.002, "t_fine": 0.4}
-    base = tmp_path / "base.nc"
-    run_baseflow(validate_case(_plate_case(*grid, {}, residual=1e-4, **out)), base)
-    cl = {}
-    for name, time in {"explicit": {}, "half": HALF, "rkl2": {"viscous": "rkl2"}}.items():
-        case = validate_case(_plate_case(*grid, pulse, **out, **time))
-        cl[name] = run_forced(case, tmp_path / f"{name}.nc", base)["cl"].values
+    schemes = {"explicit": {}, "half": HALF, "rkl2": {"viscous": "rkl2"}}
+    cl = _mode1_pulse_lifts(tmp_path, (96, 80, 0.02, 6.0), 3.0, schemes)
     ref = cl["explicit"]
     peak = int(np.argmax(np.abs(ref)))
     for name, tol in (("rkl2", 5e-3), ("half", 3e-3)):
@@ -346,18 +354,7 @@ def test_rebalanced_rkl2_pulse_matches_the_explicit_run_on_a_viscous_limited_gri
     record, and at the peak), and closer than the Strang split. Measured: rebalanced 0.43 %
     (L2), -0.25 % (peak); Strang 0.59 %, -0.21 %. (On the converged profile's grid, lean s2,
     to t = 3: 0.18 % against 0.69 %; docs/dns.md.)"""
-    from flexwing.dns.run import run_baseflow, run_forced
-
-    grid = (160, 128, 0.005, 6.0)
-    pulse = {"mode1": {"kind": "linear_ramp", "w_max": 0.0017453, "a": 100.0, "t1": 0.05,
-                       "t2": 0.06}}  # fmt: skip
-    out = {"t_end": 2.0, "dt_output": 0.01, "dt_output_fine": 0.002, "t_fine": 0.4}
-    base = tmp_path / "base.nc"
-    run_baseflow(validate_case(_plate_case(*grid, {}, residual=1e-4, **out)), base)
-    cl = {}
-    for name, time in SCHEMES.items():
-        case = validate_case(_plate_case(*grid, pulse, **out, **time))
-        cl[name] = run_forced(case, tmp_path / f"{name}.nc", base)["cl"].values
+    cl = _mode1_pulse_lifts(tmp_path, (160, 128, 0.005, 6.0), 2.0, SCHEMES)
     ref = cl["explicit"]
     peak = int(np.argmax(np.abs(ref)))
     err = {k: np.linalg.norm(cl[k] - ref) / np.linalg.norm(ref) for k in ("strang", "rebalanced")}
