@@ -364,7 +364,8 @@ class Solver:
 
     def step(self, dt: float, tau: np.ndarray | None = None) -> None:
         """Advance by dt (classic RK4, BDIM blend after each stage, filter, blend; with RKL2 the
-        viscous terms Strang-split around the RK4 step of the rest).
+        viscous terms Strang-split around the RK4 step of the rest; rebalanced, the second
+        viscous half-step after the blend, and the balance updated last).
 
         The step start q is the RK4 base state; the stages alternate between two buffers
         (b, c) and the last one writes the new state back into q (it is no longer read).
@@ -440,7 +441,7 @@ class Solver:
         # without Python work in between, so that OpenMP's worker threads never fall asleep
         half, full = self._geometry(t + 0.5 * dt), self._geometry(t + dt)
         h = 1.0 if tau is not None else dt  # the RK4 fractions scale tau, or dt
-        bal = balance
+        bal = balance  # (a short name: the calls stay on one line)
         self._stage(q, b, 0.5 * h, h / 6.0, K.RK_FIRST, tau, mu, kappa, t, bal)
         self.apply_body(b, t + 0.5 * dt, half, 0.5 * dt)
         self._stage(b, c, 0.5 * h, h / 3.0, K.RK_MIDDLE, tau, mu, kappa, t + 0.5 * dt, bal)
