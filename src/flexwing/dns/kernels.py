@@ -192,15 +192,20 @@ def sponge_source(out, acc, sigx, sigy, src, c_stage, c_acc, mode):
 
 
 @njit(parallel=True, **_OPTS)
-def take_substep(q, new, d_a):
-    """The end of a viscous sub-step of the rebalanced split: d_a += new - q, then q = new
-    (one pass instead of three)."""
+def take_substep(q, new, d_a, first):
+    """The end of a viscous sub-step of the rebalanced split: d_a = new - q (the step's first
+    sub-step) or d_a += new - q, then q = new (one pass; no zeroing pass at the step's start)."""
     nx, ny = q.shape[1], q.shape[2]
     for i in prange(nx):
         for m in range(4):
-            for j in range(ny):
-                d_a[m, i, j] += new[m, i, j] - q[m, i, j]
-                q[m, i, j] = new[m, i, j]
+            if first:
+                for j in range(ny):
+                    d_a[m, i, j] = new[m, i, j] - q[m, i, j]
+                    q[m, i, j] = new[m, i, j]
+            else:
+                for j in range(ny):
+                    d_a[m, i, j] += new[m, i, j] - q[m, i, j]
+                    q[m, i, j] = new[m, i, j]
 
 
 @njit(parallel=True, **_OPTS)

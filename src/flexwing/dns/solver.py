@@ -397,7 +397,7 @@ class Solver:
         self.apply_body(q, t + dt, full, dt)
         if bal is not None:  # the second half after the blend (so that at a steady state it
             # meets the blended state, which the balance holds in place; not the RK4 stage)
-            self._rkl2(0.5 * dt, s, bal)
+            self._rkl2(0.5 * dt, s, bal, first_half=False)
             K.rebalance(bal[0], q, self._start, bal[1], dt)
         if self.gust is not None:
             self._gust_edges(t + dt)
@@ -431,17 +431,16 @@ class Solver:
             for i in (0, 1, -2, -1):
                 q[m, i, :] = row[i]
 
-    def _rk4(self, dt: float, t: float, tau, mu: float, kappa: float, balance=None):
+    def _rk4(self, dt: float, t: float, tau, mu: float, kappa: float, bal=None):
         """The four RK4 stages from q at time t into q, each blended at its time (viscosity mu
         and conductivity kappa: the gas's, or None for the inviscid part of a split step;
-        `balance`: the rebalanced split's c, subtracted in every stage).
+        `bal`: the rebalanced split's c, subtracted in every stage).
         Returns the blend geometry at t + dt (for the step's last blend)."""
         q, b, c = self.q, self._b, self._c
         # the body geometry of the two stage times first: the kernels then follow each other
         # without Python work in between, so that OpenMP's worker threads never fall asleep
         half, full = self._geometry(t + 0.5 * dt), self._geometry(t + dt)
         h = 1.0 if tau is not None else dt  # the RK4 fractions scale tau, or dt
-        bal = balance  # (a short name: the calls stay on one line)
         self._stage(q, b, 0.5 * h, h / 6.0, K.RK_FIRST, tau, mu, kappa, t, bal)
         self.apply_body(b, t + 0.5 * dt, half, 0.5 * dt)
         self._stage(b, c, 0.5 * h, h / 3.0, K.RK_MIDDLE, tau, mu, kappa, t + 0.5 * dt, bal)
@@ -471,22 +470,16 @@ class Solver:
 
     def _rebalance(self):
         """The rebalanced split's state (c, d_A): the balance c, added to the viscous part and
-        subtracted from the rest, and the viscous sub-steps' increment d_A of this step (zeroed
-        here, at the step's start). c starts as -L(q) of the first step's state: at a steady
-        state (a base flow) the viscous part is then at rest from the first step on.
-        `kernels.rebalance` updates c at the step's end."""
+        subtracted from the rest, and the viscous sub-steps' increment d_A of the step (the
+        first sub-step writes it, the second adds to it: `_rkl2`). c starts as -L(q) of the
+        first step's state: at a steady state (a base flow) the viscous part is then at rest
+        from the first step on. `kernels.rebalance` updates c at the step's end."""
         if self._balance is None:
-            g, gas = self.grid, self.gas
             c, d_a = np.zeros_like(self.q), np.zeros_like(self.q)
-            K.primitives(self.q, self._prim, gas.gamma - 1.0, gas.R)
-            K.y_derivatives(self._prim, self._dy, g.iy)
-            K.viscous_stage(
-                self._prim, self._dy, self._b, self.q, self.q, self.q, d_a, g.ix, g.iy, g.sx,
-                g.sy, gas.mu, gas.kappa, 0.0, 0.0, 0.0, 0.0, K.RKL_FIRST,
-            )  # fmt: skip
+            # L(q) into d_a: a first RKL2 stage of zero length (self._b takes its copy of q)
+            self._viscous_stage(self.q, self._b, self.q, self.q, d_a, (0.0,) * 4, K.RKL_FIRST)
             c[1:] = -d_a[1:]  # L(q) in rows 1-3 (0 on the held edges); the density has none
             self._balance = (c, d_a)
-        self._balance[1][:] = 0.0
         return self._balance
 
     def split_state(self) -> dict:
@@ -499,14 +492,14 @@ class Solver:
         if "balance" in saved:
             self._balance = (np.array(saved["balance"], dtype=np.float64), np.zeros_like(self.q))
 
-    def _rkl2(self, tau: float, s: int, balance=None) -> None:
+    def _rkl2(self, tau: float, s: int, balance=None, first_half: bool = True) -> None:
         """s stages of RKL2 on the viscous terms from q over tau, into q. The stages are not
         blended: the body acts through the blends of the inviscid RK4 stages and the step's
         last blend. (Blending RKL2's internal stages, which are extrapolations with weights
         up to 2, and relaxing the body in every sub-step both change the blend's fixed point:
         measured on a 96 x 80 grid, the mode-1 pulse then differs from the unsplit scheme's by
-        6-9 % (L2); without them by 0.24 %.)"""
-        g, gas = self.grid, self.gas
+        6-9 % (L2); without them by 0.24 %.) `balance`: the rebalanced split's (c, d_A), c
+        added to L; `first_half`: this is the step's first viscous sub-step (it writes d_A)."""
         if self._rkl is None:
             self._rkl = [np.empty_like(self.q) for _ in range(4)]
         y0, (a, b, c, l0) = self.q, self._rkl
@@ -516,18 +509,25 @@ class Solver:
         prev2, prev1 = y0, y0
         for j, (mu, nu, mu_t, gamma_t, _) in enumerate(coef, start=1):
             out = bufs[(j - 1) % 3]
-            K.primitives(prev1, self._prim, gas.gamma - 1.0, gas.R)
-            K.y_derivatives(self._prim, self._dy, g.iy)
-            K.viscous_stage(
-                self._prim, self._dy, out, y0, prev1, prev2, l0, g.ix, g.iy, g.sx, g.sy,
-                gas.mu, gas.kappa, mu, nu, mu_t * tau, gamma_t * tau,
-                K.RKL_FIRST if j == 1 else K.RKL_NEXT, src,
-            )  # fmt: skip
+            mode = K.RKL_FIRST if j == 1 else K.RKL_NEXT
+            self._viscous_stage(prev1, out, y0, prev2, l0, (mu, nu, mu_t * tau, gamma_t * tau),
+                                mode, src)  # fmt: skip
             prev2, prev1 = prev1, out
-        if balance is not None:  # this sub-step's increment, into d_A
-            K.take_substep(y0, prev1, balance[1])
+        if balance is not None:  # this sub-step's increment: d_A of the step's first, or + it
+            K.take_substep(y0, prev1, balance[1], first_half)
         else:
             y0[:] = prev1
+
+    def _viscous_stage(self, prev1, out, y0, prev2, l0, coef, mode, src=None) -> None:
+        """One RKL2 stage (`kernels.viscous_stage`) on the state prev1: its primitives and
+        y-derivatives, then the stage with coef = (c_mu, c_nu, c_l, c_l0)."""
+        g, gas = self.grid, self.gas
+        K.primitives(prev1, self._prim, gas.gamma - 1.0, gas.R)
+        K.y_derivatives(self._prim, self._dy, g.iy)
+        K.viscous_stage(
+            self._prim, self._dy, out, y0, prev1, prev2, l0, g.ix, g.iy, g.sx, g.sy,
+            gas.mu, gas.kappa, *coef, mode, src,
+        )  # fmt: skip
 
     # ------------------------------------------------------------------ diagnostics
     def forces(self) -> tuple[float, float]:
