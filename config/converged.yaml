@@ -7,9 +7,11 @@
 # Time stepping: RKL2 super-time-stepping of the viscous terms (the explicit viscous limit is
 # about a fifth of the acoustic one here) with the rebalanced split (within 0.2 % of the
 # explicit scheme's pulse here, against 0.7 % for the Strang split) and the step-independent
-# blend (docs/dns.md).
+# blend (docs/dns.md), its filter clocked by the acoustic step (clocked by the explicit step,
+# viscous-limited here, it lifted mode 3's held lift 2.3 % above the steady-lift study's, 0.85 %
+# with the acoustic clock: docs/dns.md).
 grid: {extent: 30.0, nx: 207, ny: 166, dx_min: 0.0020713292, align_edges: true}
-solver: {viscous: rkl2, split: rebalanced, step_independent: true}
+solver: {viscous: rkl2, split: rebalanced, step_independent: true, filter_time: acoustic}
 baseflow: {local_time_step: true, residual_tol: 3.0e-6}
 # two validation frequencies per mode (the default campaign's 0.5-4 band, ends and middle)
 sine: {omega: [1.0, 4.0], excitation: single, fit_periods: 2}

@@ -125,6 +125,7 @@ def test_converged_profile_runs_the_lean_s2_grid_with_rkl2_and_the_step_independ
         if job.startswith(("pulse", "sine", "maneuver")):  # (a base flow marches explicitly)
             assert case["time"]["split"] == "rebalanced", job
         assert case["numerics"]["step_independent"] is True, job
+        assert case["numerics"]["filter_time"] == "acoustic", job
     assert len(conv["sine"]["omega"]) >= 2 and conv["modes"] == [1, 2, 3]
 
 
@@ -327,6 +328,7 @@ def test_wildcard_lookup_refuses_unknown_tags(default):
         ({"control": {"gust": {"x_start": 0.0}}}, "x_start"),  # the front on the plate at t = 0
         ({"control": {"amplitudes": [0]}}, "amplitudes"),
         ({"solver": {"split": "lie"}}, "solver.split"),
+        ({"solver": {"filter_time": "viscous"}}, "filter_time"),
     ],
 )
 def test_schema_rejects_bad_edits(override, key):
@@ -348,6 +350,7 @@ def test_schema_rejects_bad_edits(override, key):
         ({"thickness_trend": {"studies": ["consistent", "nowhere"]}}, "thickness_trend.studies"),
         ({"control": {"gust": {"t_end": 9.0}}}, "control.gust.t_end"),  # the gust leaves at 10
         ({"solver": {"viscous": "explicit", "split": "rebalanced"}}, "solver.split"),
+        ({"solver": {"filter_time": "acoustic"}}, "solver.filter_time"),
     ],
 )
 def test_cross_key_checks_name_the_key(override, key):

@@ -373,3 +373,85 @@ def test_a_split_needs_rkl2_and_strang_is_dropped_from_the_case():
         validate_case(_plate_case(64, 56, 0.04, 10.0, {}, split="rebalanced"))
     case = validate_case(_plate_case(64, 56, 0.04, 10.0, {}, viscous="rkl2", split="strang"))
     assert "split" not in case["time"]
+
+
+def test_the_filter_time_needs_the_step_independent_blend_and_explicit_is_dropped():
+    """numerics.filter_time names the step-independent filter's time scale: refused, naming the
+    key, without step_independent; "explicit" (the default) is dropped so that the keys of
+    earlier runs do not change."""
+    from flexwing.dns.case import CaseError
+
+    bad = _plate_case(64, 56, 0.04, 10.0, {}, si=False)
+    bad["numerics"]["filter_time"] = "acoustic"
+    with pytest.raises(CaseError, match="numerics.filter_time"):
+        validate_case(bad)
+    case = _plate_case(64, 56, 0.04, 10.0, {})
+    case["numerics"]["filter_time"] = "explicit"
+    assert "filter_time" not in validate_case(case)["numerics"]
+
+
+def test_the_acoustic_filter_time_is_the_free_stream_acoustic_step_and_sets_the_filter():
+    """filter_time: acoustic clocks the filter by the grid's acoustic stable step in the free
+    stream (reference: cfl 1.2 over the largest (|u| + a)/dx + a/dy at rest); the explicit
+    clock is the blend's time scale, viscous limit included, so on a viscous-limited grid the
+    acoustic clock is the longer one."""
+    from flexwing.dns.setup import build_solver
+
+    def solver(clock):
+        case = _plate_case(96, 80, 0.004, 10.0, {})  # dx_min 0.004: the viscous limit binds
+        case["numerics"]["filter_time"] = clock
+        return build_solver(validate_case(case))
+
+    exp, ac = solver("explicit"), solver("acoustic")
+    g, a = ac.grid, ac.gas.a_inf
+    ra = np.max((1.0 + a) * g.ix[:, None] + a * g.iy[None, :])
+    assert ac.filter_time == pytest.approx(1.2 / ra, rel=1e-12)
+    assert exp.filter_time == exp.blend_time == ac.blend_time
+    assert ac.filter_time > 1.5 * exp.filter_time
+    assert ac.filter_time_scale == "acoustic" and exp.filter_time_scale == "explicit"
+
+
+@pytest.mark.physics
+def test_the_acoustic_filter_time_keeps_the_campaign_at_the_steady_studys_lift(tmp_path):
+    """Mode 3 held at the pulse amplitude on the converged profile's grid (lean s2, 207 x 166,
+    the 0.9 % plate; explicit step viscous-limited at 1/5 of the acoustic one). Reference: the
+    steady-lift study's march (local steps, `flexwing steady`), independent of the forced runs'
+    time stepping. From its state, 6 convective times of the campaign's global steps (RKL2,
+    rebalanced, dt 2.5e-4) move the CV lift by the filter's share: clocked by the explicit step
+    the filter acts 5.4x more per step than at the acoustic clock, and the lift rises by 2.3 %;
+    clocked by the acoustic step it rises by 0.85 % (without a filter: 0.3 %). Asserted: the
+    acoustic clock within 1.2 % (the default campaign's identified C_W agree with their steady
+    study to 1.1 %) and less than half the explicit clock's drift."""
+    import yaml
+
+    from flexwing.dns.initial import state_from_file
+    from flexwing.dns.run import run_steady
+    from flexwing.dns.setup import build_solver
+
+    with open("config/studies/lean_t09.yaml") as fh:
+        s2 = yaml.safe_load(fh)["grids"]["l090_s2"]
+    w0 = 0.0017453
+
+    def case(**extra):
+        c = _plate_case(s2["nx"], s2["ny"], s2["dx_min"], 30.0, {"mode3": {"kind": "constant",
+                        "value": w0}}, residual=3e-6, **extra)  # fmt: skip
+        c["grid"]["align_edges"] = True
+        c["numerics"]["sponge_width"] = 10.0
+        c["baseflow"]["local_time_step"] = True
+        return c
+
+    steady = tmp_path / "steady.nc"
+    ref = float(run_steady(validate_case(case()), steady).attrs["cl_cv"]) / w0
+    drift = {}
+    for clock in ("explicit", "acoustic"):
+        c = case(viscous="rkl2", split="rebalanced")
+        c["numerics"]["filter_time"] = clock
+        s = build_solver(validate_case(c))
+        s.q[:] = state_from_file(steady, s.grid, s.gas)[0]
+        s.apply_body(s.q, 0.0)
+        for _ in range(24000):  # t = 6 at dt 2.5e-4, the campaign's step
+            s.step(2.5e-4)
+        drift[clock] = s.forces_cv()[0][1] / w0 / ref - 1.0
+    print(f"steady {ref:.5f}; drift " + ", ".join(f"{k} {v:+.3%}" for k, v in drift.items()))
+    assert abs(drift["acoustic"]) < 0.012
+    assert abs(drift["acoustic"]) < 0.5 * abs(drift["explicit"])

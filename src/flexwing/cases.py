@@ -173,7 +173,8 @@ def _base(config: Mapping, mach: float, grid: Mapping | None = None) -> dict:
         "grid": copy.deepcopy(dict(config["grid"] if grid is None else grid)),
         "body": copy.deepcopy(dict(config["body"])),
         "numerics": _given(
-            solver, ("filter_sigma", "sponge_width", "sponge_strength", "step_independent")
+            solver,
+            ("filter_sigma", "sponge_width", "sponge_strength", "step_independent", "filter_time"),
         ),
         "run": {
             **_given(solver, ("checkpoint_minutes", "progress_seconds")),

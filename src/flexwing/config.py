@@ -244,6 +244,12 @@ def check_config(config: Mapping) -> list[str]:
     sv = config["solver"]
     if sv.get("split", "strang") != "strang" and sv.get("viscous", "explicit") != "rkl2":
         raise ConfigError("solver.split", f"{sv['split']!r} splits RKL2: needs solver.viscous rkl2")
+    if sv.get("filter_time", "explicit") != "explicit" and not sv.get("step_independent"):
+        raise ConfigError(
+            "solver.filter_time",
+            f"{sv['filter_time']!r} clocks the step-independent filter: needs "
+            "solver.step_independent true",
+        )
     s = config["sine"]
     if s["amplitude"] == 0:
         raise ConfigError("sine.amplitude", "must be non-zero")

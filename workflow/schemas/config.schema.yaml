@@ -171,6 +171,14 @@ properties:
           the BDIM blend as an implicit relaxation over the grid's explicit time scale and the
           filter's strength per unit time, so that the steady state does not depend on the step
           (docs/dns.md); unset means false (the stage blend)
+      filter_time:
+        enum: [explicit, acoustic]
+        description: >-
+          the time scale of the step-independent filter (its strength per unit time is
+          filter_sigma over it): the grid's explicit stable step, viscous limit included, or
+          its acoustic limit alone (on grids whose explicit step is viscous-limited a filter
+          clocked by it acts more per unit time as the grid is refined; docs/dns.md); needs
+          step_independent; unset means explicit
       checkpoint_minutes: {$ref: "#/$defs/positive", default: 5.0, description: "wall time between checkpoints of a DNS run (resume after a kill)"}
       progress_seconds: {$ref: "#/$defs/positive", default: 10.0, description: "wall time between progress lines in a job log"}
 

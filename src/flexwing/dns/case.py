@@ -180,6 +180,10 @@ CASE_SCHEMA = {
                 # on the step (`solver.Solver`, `bdim.blend_apply`); no default and dropped when
                 # false, as time.viscous
                 "step_independent": {"type": "boolean"},
+                # the time scale of the step-independent filter: the grid's explicit stable
+                # step (viscous limit included) or its acoustic limit alone; step_independent
+                # only, dropped when explicit, as time.viscous
+                "filter_time": {"enum": ["explicit", "acoustic"]},
             },
             "default": {},
         },
@@ -286,6 +290,12 @@ def validate_case(case: dict) -> dict:
         raise CaseError("case key 'time.split': a split needs time.viscous rkl2")
     if data["numerics"].get("step_independent") is False:
         del data["numerics"]["step_independent"]
+    if data["numerics"].get("filter_time") == "explicit":
+        del data["numerics"]["filter_time"]
+    if "filter_time" in data["numerics"] and not data["numerics"].get("step_independent"):
+        raise CaseError(
+            "case key 'numerics.filter_time': a filter time scale needs numerics.step_independent"
+        )
     ey = g["extent_y"] or g["extent"]
     if g["dx_min"] * (g["nx"] - 1) > g["extent"] * 1.0000001 and g["nx"] > 0:
         raise CaseError("case key 'grid.dx_min': nx * dx_min exceeds grid.extent")

@@ -54,6 +54,7 @@ def build_solver(case: dict, *, with_inputs: bool = True, q=None, t: float = 0.0
         viscous=tm.get("viscous", "explicit"),
         split=tm.get("split", "strang"),
         step_independent=n.get("step_independent", False),
+        filter_time=n.get("filter_time", "explicit"),
         gust=Gust(**case["gust"]) if "gust" in case else None,
         q=q,
         t=t,

@@ -54,6 +54,7 @@ FE_FOURIER_LIMIT = 0.375  # forward Euler with the narrow 4th-order D2: 2 / (16/
 REF_CFL, REF_FOURIER = 1.2, 0.4  # the defaults: they set the step-independent blend's time scale
 VISCOUS_SCHEMES = ("explicit", "rkl2")
 SPLITS = ("strang", "rebalanced")  # how the RKL2 part is split from the rest
+FILTER_TIMES = ("explicit", "acoustic")  # the step-independent filter's time scale
 
 
 def rkl2_stages(tau_ratio: float) -> int:
@@ -115,6 +116,7 @@ class Solver:
         fourier: float = 0.4,
         viscous: str = "explicit",
         step_independent: bool = False,
+        filter_time: str = "explicit",
         split: str = "strang",
         gust: Gust | None = None,
         q: np.ndarray | None = None,
@@ -165,6 +167,14 @@ class Solver:
         ra = np.max((1.0 + gas.a_inf) * grid.ix[:, None] + gas.a_inf * grid.iy[None, :])
         rv = self._nu_coeff * np.max(grid.ix[:, None] ** 2 + grid.iy[None, :] ** 2)
         self.blend_time = float(min(REF_CFL / ra, REF_FOURIER / rv))
+        # the filter's time scale under step_independent: the same explicit step, or its
+        # acoustic limit alone (`filter_time: acoustic`). Below the viscous limit a filter
+        # clocked by the explicit step acts more per unit time as the grid is refined (as
+        # 1/dx_min^2 near the plate), not in proportion to the waves it damps
+        if filter_time not in FILTER_TIMES:
+            raise ValueError(f"filter_time must be one of {FILTER_TIMES}, got {filter_time!r}")
+        self.filter_time_scale = filter_time
+        self.filter_time = self.blend_time if filter_time == "explicit" else float(REF_CFL / ra)
 
     # ------------------------------------------------------------------ physics pieces
     def rhs(self, q: np.ndarray, out: np.ndarray) -> np.ndarray:
@@ -391,7 +401,7 @@ class Solver:
         if self.filter_sigma > 0.0:
             sigma = self.filter_sigma
             if self.step_independent:  # the filter's strength per unit time, not per step
-                sigma = min(1.0, sigma * dt / self.blend_time)
+                sigma = min(1.0, sigma * dt / self.filter_time)
             K.filter_x(q, b, sigma)
             K.filter_y(b, q, sigma)
         self.apply_body(q, t + dt, full, dt)
