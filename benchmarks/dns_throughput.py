@@ -47,11 +47,13 @@ from flexwing.dns.solver import (
 from flexwing.maneuvers import maneuver_from_dict
 
 # arrays of float64 read + written per cell, counted from the kernels (see solver.step):
-#   per stage: primitives 4 r + 4 w; y_derivatives 2 r + 2 w; rhs_stage (RHS fused with the
-#              RK4 update) reads q, prim, dy (10) and writes out: first stage + 8 w (acc, out),
-#              middle stages + 8 r (q0, acc) + 8 w, last stage + 4 r (acc) + 4 w
-#   per step : 4 x 12 + (18 + 26 + 26 + 18), filter 2 x 8, scan 4
-ARRAYS_PER_CELL_STEP = 4 * 12 + (18 + 26 + 26 + 18) + 16 + 4
+#   per stage: primitives_dy 4 r + 4 w (prim) + 2 w (dy; its reads of u, v hit the row just
+#              written); rhs_stage (RHS fused with the RK4 update) reads q, prim, dy (10) and
+#              writes out: first stage + 8 w (acc, out), middle stages + 8 r (q0, acc) + 8 w,
+#              last stage + 4 r (acc) + 4 w
+#   per step : 4 x 10 + (18 + 26 + 26 + 18), filter_xy 8 (the last stage's output in, q out),
+#              scan 4
+ARRAYS_PER_CELL_STEP = 4 * 10 + (18 + 26 + 26 + 18) + 8 + 4
 BYTES_PER_CELL_STEP = 8 * ARRAYS_PER_CELL_STEP
 
 

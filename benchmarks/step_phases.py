@@ -36,6 +36,7 @@ PHASES = {
     "viscous_stage": (K, "viscous_stage"),
     "primitives": (K, "primitives"),
     "y_derivatives": (K, "y_derivatives"),
+    "primitives_dy": (K, "primitives_dy"),  # the two above in one pass (shown as primitives)
     "filter": (K, "filter_x"),
     "filter_y": (K, "filter_y"),
     "blend_geometry": (S, "blend_weights"),
@@ -43,7 +44,7 @@ PHASES = {
     "box_indices": (S, "box_indices"),
     "sponge_source": (K, "sponge_source"),
 }
-MERGE = {"filter_y": "filter", "box_indices": "blend_geometry"}
+MERGE = {"filter_y": "filter", "box_indices": "blend_geometry", "primitives_dy": "primitives"}
 
 
 class Capture:

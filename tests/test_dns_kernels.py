@@ -219,3 +219,33 @@ def test_sponge_source_is_the_pull_toward_a_moved_target(grid):
         want_acc = 0.0 if mode == K.RK_LAST else c_acc * s
         np.testing.assert_allclose(acc[2:, 2:-2, 2:-2], want_acc + 0 * s, rtol=1e-15, atol=0)
         assert not out[:2].any() and not acc[:2].any()  # density and x momentum untouched
+
+
+def test_fused_primitives_and_y_derivatives_equal_the_two_passes_to_the_bit(grid):
+    """kernels.primitives_dy (one pass per row) against primitives then y_derivatives: the same
+    arithmetic, so equal to the bit, on every node (the untouched edge columns of dy too)."""
+    gas = Gas(reynolds=100.0, mach=0.2)
+    q = _smooth_state(grid, gas)
+    prim_a, dy_a = np.zeros_like(q), np.full((2,) + grid.shape, 7.0)
+    prim_b, dy_b = np.zeros_like(q), np.full((2,) + grid.shape, 7.0)
+    K.primitives(q, prim_a, gas.gamma - 1, gas.R)
+    K.y_derivatives(prim_a, dy_a, grid.iy)
+    K.primitives_dy(q, prim_b, dy_b, gas.gamma - 1, gas.R, grid.iy)
+    np.testing.assert_array_equal(prim_b, prim_a)
+    np.testing.assert_array_equal(dy_b, dy_a)
+    assert np.abs(dy_a[:, :, 2:-2]).max() > 0.0  # a field with y-derivatives to compare
+
+
+@pytest.mark.parametrize("sigma", [0.1, 0.54])
+def test_fused_filter_equals_the_two_passes_to_the_bit(grid, sigma):
+    """kernels.filter_xy (a row buffer) against filter_x then filter_y: equal to the bit on
+    every node, the lower-order edge rows and columns included."""
+    gas = Gas(reynolds=100.0, mach=0.2)
+    q = _smooth_state(grid, gas)
+    q += 1e-3 * np.random.default_rng(3).standard_normal(q.shape)  # grid-scale content
+    mid, a, b = np.empty_like(q), np.empty_like(q), np.empty_like(q)
+    K.filter_x(q, mid, sigma)
+    K.filter_y(mid, a, sigma)
+    K.filter_xy(q, b, sigma)
+    np.testing.assert_array_equal(b, a)
+    assert np.abs(a - q).max() > 1e-5  # the filter acted

@@ -83,6 +83,39 @@ def y_derivatives(prim, dy, iy):
             )
 
 
+@njit(parallel=True, **_OPTS)
+def primitives_dy(q, prim, dy, gm1, R, iy):
+    """`primitives` then `y_derivatives` row by row in one pass: the y-derivatives read the
+    row of u, v just written (still in L1) instead of a second sweep over prim, and one
+    parallel launch fewer. The same arithmetic, so the same bits."""
+    nx, ny = q.shape[1], q.shape[2]
+    inv_R = 1.0 / R
+    for i in prange(nx):
+        for j in range(uint64(ny)):
+            ir = 1.0 / q[0, i, j]
+            u = q[1, i, j] * ir
+            v = q[2, i, j] * ir
+            p = gm1 * (q[3, i, j] - 0.5 * (q[1, i, j] * u + q[2, i, j] * v))
+            prim[0, i, j] = u
+            prim[1, i, j] = v
+            prim[2, i, j] = p
+            prim[3, i, j] = p * ir * inv_R
+        for j in range(_U2, uint64(ny) - _U2):
+            c = iy[j] * (1.0 / 12.0)
+            dy[0, i, j] = c * (
+                prim[0, i, j - _U2]
+                - 8.0 * prim[0, i, j - _U1]
+                + 8.0 * prim[0, i, j + _U1]
+                - prim[0, i, j + _U2]
+            )
+            dy[1, i, j] = c * (
+                prim[1, i, j - _U2]
+                - 8.0 * prim[1, i, j - _U1]
+                + 8.0 * prim[1, i, j + _U1]
+                - prim[1, i, j + _U2]
+            )
+
+
 RHS_ONLY, RK_FIRST, RK_MIDDLE, RK_LAST = -1, 0, 1, 2
 
 
@@ -482,6 +515,44 @@ def filter_x(q, out, sigma):
                         - 6.0 * q[m, i + 2, j]
                         + q[m, i + 3, j]
                     )
+
+
+@njit(parallel=True, **_OPTS)
+def filter_xy(q, out, sigma):
+    """`filter_x` then `filter_y` into out in one pass: row i of the x-filtered field goes to a
+    row buffer and is filtered along j from there (no whole-field intermediate: 8 array passes
+    fewer per step). The same arithmetic, so the same bits. q and out must differ."""
+    nv, nx, ny = q.shape
+    s64 = sigma / 64.0
+    for i in prange(nx):
+        row = np.empty(ny)
+        for m in range(nv):
+            if i == 0 or i == nx - 1:
+                for j in range(uint64(ny)):
+                    row[j] = q[m, i, j]
+            elif i == 1 or i == nx - 2:
+                for j in range(uint64(ny)):
+                    row[j] = q[m, i, j] + 0.25 * sigma * (
+                        q[m, i - 1, j] - 2.0 * q[m, i, j] + q[m, i + 1, j]
+                    )
+            elif i == 2 or i == nx - 3:
+                for j in range(uint64(ny)):
+                    row[j] = q[m, i, j] + sigma / 16.0 * (
+                        -q[m, i - 2, j] + 4.0 * q[m, i - 1, j] - 6.0 * q[m, i, j]
+                        + 4.0 * q[m, i + 1, j] - q[m, i + 2, j]
+                    )  # fmt: skip
+            else:
+                for j in range(uint64(ny)):
+                    row[j] = q[m, i, j] + s64 * (
+                        q[m, i - 3, j]
+                        - 6.0 * q[m, i - 2, j]
+                        + 15.0 * q[m, i - 1, j]
+                        - 20.0 * q[m, i, j]
+                        + 15.0 * q[m, i + 1, j]
+                        - 6.0 * q[m, i + 2, j]
+                        + q[m, i + 3, j]
+                    )
+            _filter_line(row, out[m, i], sigma, ny)
 
 
 @njit(parallel=True, **_OPTS)

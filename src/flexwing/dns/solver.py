@@ -179,8 +179,7 @@ class Solver:
     # ------------------------------------------------------------------ physics pieces
     def rhs(self, q: np.ndarray, out: np.ndarray) -> np.ndarray:
         g, gas = self.grid, self.gas
-        K.primitives(q, self._prim, gas.gamma - 1.0, gas.R)
-        K.y_derivatives(self._prim, self._dy, g.iy)
+        K.primitives_dy(q, self._prim, self._dy, gas.gamma - 1.0, gas.R, g.iy)
         K.rhs_fused(
             q, self._prim, self._dy, out, g.ix, g.iy, g.sx, g.sy,
             self.sigx, self.sigy, self.q_inf, gas.mu, gas.kappa,
@@ -361,9 +360,10 @@ class Solver:
         (kernels.rhs_stage; with a gust, the sponge's pull toward it, kernels.sponge_source;
         `balance`: the rebalanced split's c, subtracted from the inviscid r)."""
         g, gas = self.grid, self.gas
-        K.primitives(q_in, self._prim, gas.gamma - 1.0, gas.R)
-        if mu is not None:  # the inviscid specialisation reads no y-derivatives
-            K.y_derivatives(self._prim, self._dy, g.iy)
+        if mu is None:  # the inviscid specialisation reads no y-derivatives
+            K.primitives(q_in, self._prim, gas.gamma - 1.0, gas.R)
+        else:
+            K.primitives_dy(q_in, self._prim, self._dy, gas.gamma - 1.0, gas.R, g.iy)
         K.rhs_stage(
             q_in, self._prim, self._dy, out, self.q, self._acc, g.ix, g.iy, g.sx, g.sy,
             self.sigx, self.sigy, self.q_inf, mu, kappa, dt_stage, dt_acc, mode, tau, balance,
@@ -388,22 +388,29 @@ class Solver:
             if self._start is None:  # (the first-order blend's derivatives come from here)
                 self._start = np.empty_like(self.q)
             self._start[:] = self.q
+        q, b, c = self.q, self._b, self._c
+        # where the filter follows the RK4 step, the last stage writes into c and the filter
+        # reads it from there into q in one pass (`kernels.filter_xy`)
+        fused = self.filter_sigma > 0.0 and not (split and bal is None)
         if split:
             s = self.rkl_stage_count(0.5 * dt)
             self._rkl2(0.5 * dt, s, bal)
             # the inviscid specialisation of rhs_stage
-            full = self._rk4(dt, t, None, None, None, None if bal is None else bal[0])
+            full = self._rk4(dt, t, None, None, None, None if bal is None else bal[0],
+                             c if fused else None)  # fmt: skip
             if bal is None:
                 self._rkl2(0.5 * dt, s)
         else:
-            full = self._rk4(dt, t, tau, self.gas.mu, self.gas.kappa)
-        q, b = self.q, self._b
+            full = self._rk4(dt, t, tau, self.gas.mu, self.gas.kappa, out=c if fused else None)
         if self.filter_sigma > 0.0:
             sigma = self.filter_sigma
             if self.step_independent:  # the filter's strength per unit time, not per step
                 sigma = min(1.0, sigma * dt / self.filter_time)
-            K.filter_x(q, b, sigma)
-            K.filter_y(b, q, sigma)
+            if fused:
+                K.filter_xy(c, q, sigma)
+            else:  # (the Strang split's second RKL2 half ends in q)
+                K.filter_x(q, b, sigma)
+                K.filter_y(b, q, sigma)
         self.apply_body(q, t + dt, full, dt)
         if bal is not None:  # the second half after the blend (so that at a steady state it
             # meets the blended state, which the balance holds in place; not the RK4 stage)
@@ -441,11 +448,12 @@ class Solver:
             for i in (0, 1, -2, -1):
                 q[m, i, :] = row[i]
 
-    def _rk4(self, dt: float, t: float, tau, mu: float, kappa: float, bal=None):
-        """The four RK4 stages from q at time t into q, each blended at its time (viscosity mu
-        and conductivity kappa: the gas's, or None for the inviscid part of a split step;
-        `bal`: the rebalanced split's c, subtracted in every stage).
-        Returns the blend geometry at t + dt (for the step's last blend)."""
+    def _rk4(self, dt: float, t: float, tau, mu: float, kappa: float, bal=None, out=None):
+        """The four RK4 stages from q at time t into q (or `out`: the last stage's output,
+        self._c or q), each blended at its time (viscosity mu and conductivity kappa: the
+        gas's, or None for the inviscid part of a split step; `bal`: the rebalanced split's c,
+        subtracted in every stage). Returns the blend geometry at t + dt (for the step's last
+        blend)."""
         q, b, c = self.q, self._b, self._c
         # the body geometry of the two stage times first: the kernels then follow each other
         # without Python work in between, so that OpenMP's worker threads never fall asleep
@@ -457,7 +465,8 @@ class Solver:
         self.apply_body(c, t + 0.5 * dt, half, 0.5 * dt)
         self._stage(c, b, h, h / 3.0, K.RK_MIDDLE, tau, mu, kappa, t + 0.5 * dt, bal)
         self.apply_body(b, t + dt, full, dt)
-        self._stage(b, q, 0.0, h / 6.0, K.RK_LAST, tau, mu, kappa, t + dt, bal)
+        self._stage(b, q if out is None else out, 0.0, h / 6.0, K.RK_LAST, tau, mu, kappa,
+                    t + dt, bal)  # fmt: skip
         return full
 
     def rkl_stage_count(self, tau: float) -> int:
@@ -532,8 +541,7 @@ class Solver:
         """One RKL2 stage (`kernels.viscous_stage`) on the state prev1: its primitives and
         y-derivatives, then the stage with coef = (c_mu, c_nu, c_l, c_l0)."""
         g, gas = self.grid, self.gas
-        K.primitives(prev1, self._prim, gas.gamma - 1.0, gas.R)
-        K.y_derivatives(self._prim, self._dy, g.iy)
+        K.primitives_dy(prev1, self._prim, self._dy, gas.gamma - 1.0, gas.R, g.iy)
         K.viscous_stage(
             self._prim, self._dy, out, y0, prev1, prev2, l0, g.ix, g.iy, g.sx, g.sy,
             gas.mu, gas.kappa, *coef, mode, src,
