@@ -39,12 +39,18 @@ PHASES = {
     "primitives_dy": (K, "primitives_dy"),  # the two above in one pass (shown as primitives)
     "filter": (K, "filter_x"),
     "filter_y": (K, "filter_y"),
+    "filter_xy": (K, "filter_xy"),  # the two above in one pass (shown as filter)
     "blend_geometry": (S, "blend_weights"),
     "blend": (S, "blend_apply"),
     "box_indices": (S, "box_indices"),
     "sponge_source": (K, "sponge_source"),
 }
-MERGE = {"filter_y": "filter", "box_indices": "blend_geometry", "primitives_dy": "primitives"}
+MERGE = {
+    "filter_y": "filter",
+    "filter_xy": "filter",
+    "box_indices": "blend_geometry",
+    "primitives_dy": "primitives",
+}
 
 
 class Capture:

@@ -482,39 +482,47 @@ def _filter_line(f, out, s, n):
         )  # fmt: skip
 
 
+@njit(inline="always", **_OPTS)
+def _filter_x_row(q, m, i, out_row, sigma):
+    """Row i of variable m filtered along i into out_row (6th order inside, 4th and 2nd order
+    next to the held end rows)."""
+    nx, ny = q.shape[1], q.shape[2]
+    if i == 0 or i == nx - 1:
+        for j in range(uint64(ny)):
+            out_row[j] = q[m, i, j]
+    elif i == 1 or i == nx - 2:
+        for j in range(uint64(ny)):
+            out_row[j] = q[m, i, j] + 0.25 * sigma * (
+                q[m, i - 1, j] - 2.0 * q[m, i, j] + q[m, i + 1, j]
+            )
+    elif i == 2 or i == nx - 3:
+        for j in range(uint64(ny)):
+            out_row[j] = q[m, i, j] + sigma / 16.0 * (
+                -q[m, i - 2, j] + 4.0 * q[m, i - 1, j] - 6.0 * q[m, i, j]
+                + 4.0 * q[m, i + 1, j] - q[m, i + 2, j]
+            )  # fmt: skip
+    else:
+        s64 = sigma / 64.0
+        for j in range(uint64(ny)):
+            out_row[j] = q[m, i, j] + s64 * (
+                q[m, i - 3, j]
+                - 6.0 * q[m, i - 2, j]
+                + 15.0 * q[m, i - 1, j]
+                - 20.0 * q[m, i, j]
+                + 15.0 * q[m, i + 1, j]
+                - 6.0 * q[m, i + 2, j]
+                + q[m, i + 3, j]
+            )
+
+
 @njit(parallel=True, **_OPTS)
 def filter_x(q, out, sigma):
     """Explicit filter along i: out = q + (sigma/64) (1,-6,15,-20,15,-6,1) q (lower order at
     the edges): a node-to-node wave is multiplied by 1 - sigma, smooth fields change by O(h^6)."""
-    nv, nx, ny = q.shape
-    s64 = sigma / 64.0
+    nv, nx = q.shape[0], q.shape[1]
     for i in prange(nx):
         for m in range(nv):
-            if i == 0 or i == nx - 1:
-                for j in range(uint64(ny)):
-                    out[m, i, j] = q[m, i, j]
-            elif i == 1 or i == nx - 2:
-                for j in range(uint64(ny)):
-                    out[m, i, j] = q[m, i, j] + 0.25 * sigma * (
-                        q[m, i - 1, j] - 2.0 * q[m, i, j] + q[m, i + 1, j]
-                    )
-            elif i == 2 or i == nx - 3:
-                for j in range(uint64(ny)):
-                    out[m, i, j] = q[m, i, j] + sigma / 16.0 * (
-                        -q[m, i - 2, j] + 4.0 * q[m, i - 1, j] - 6.0 * q[m, i, j]
-                        + 4.0 * q[m, i + 1, j] - q[m, i + 2, j]
-                    )  # fmt: skip
-            else:
-                for j in range(uint64(ny)):
-                    out[m, i, j] = q[m, i, j] + s64 * (
-                        q[m, i - 3, j]
-                        - 6.0 * q[m, i - 2, j]
-                        + 15.0 * q[m, i - 1, j]
-                        - 20.0 * q[m, i, j]
-                        + 15.0 * q[m, i + 1, j]
-                        - 6.0 * q[m, i + 2, j]
-                        + q[m, i + 3, j]
-                    )
+            _filter_x_row(q, m, i, out[m, i], sigma)
 
 
 @njit(parallel=True, **_OPTS)
@@ -523,35 +531,10 @@ def filter_xy(q, out, sigma):
     row buffer and is filtered along j from there (no whole-field intermediate: 8 array passes
     fewer per step). The same arithmetic, so the same bits. q and out must differ."""
     nv, nx, ny = q.shape
-    s64 = sigma / 64.0
     for i in prange(nx):
         row = np.empty(ny)
         for m in range(nv):
-            if i == 0 or i == nx - 1:
-                for j in range(uint64(ny)):
-                    row[j] = q[m, i, j]
-            elif i == 1 or i == nx - 2:
-                for j in range(uint64(ny)):
-                    row[j] = q[m, i, j] + 0.25 * sigma * (
-                        q[m, i - 1, j] - 2.0 * q[m, i, j] + q[m, i + 1, j]
-                    )
-            elif i == 2 or i == nx - 3:
-                for j in range(uint64(ny)):
-                    row[j] = q[m, i, j] + sigma / 16.0 * (
-                        -q[m, i - 2, j] + 4.0 * q[m, i - 1, j] - 6.0 * q[m, i, j]
-                        + 4.0 * q[m, i + 1, j] - q[m, i + 2, j]
-                    )  # fmt: skip
-            else:
-                for j in range(uint64(ny)):
-                    row[j] = q[m, i, j] + s64 * (
-                        q[m, i - 3, j]
-                        - 6.0 * q[m, i - 2, j]
-                        + 15.0 * q[m, i - 1, j]
-                        - 20.0 * q[m, i, j]
-                        + 15.0 * q[m, i + 1, j]
-                        - 6.0 * q[m, i + 2, j]
-                        + q[m, i + 3, j]
-                    )
+            _filter_x_row(q, m, i, row, sigma)
             _filter_line(row, out[m, i], sigma, ny)
 
 

@@ -388,29 +388,27 @@ class Solver:
             if self._start is None:  # (the first-order blend's derivatives come from here)
                 self._start = np.empty_like(self.q)
             self._start[:] = self.q
-        q, b, c = self.q, self._b, self._c
-        # where the filter follows the RK4 step, the last stage writes into c and the filter
-        # reads it from there into q in one pass (`kernels.filter_xy`)
-        fused = self.filter_sigma > 0.0 and not (split and bal is None)
+        q = self.q
+        # the filter reads the state before it from where the step left it (the RK4 step's
+        # last stage writes into self._c; the Strang split's second RKL2 half stays in its
+        # last stage's buffer) into q, in one pass (`kernels.filter_xy`)
+        filtered = self.filter_sigma > 0.0
+        pre = self._c if filtered else None
         if split:
             s = self.rkl_stage_count(0.5 * dt)
             self._rkl2(0.5 * dt, s, bal)
             # the inviscid specialisation of rhs_stage
             full = self._rk4(dt, t, None, None, None, None if bal is None else bal[0],
-                             c if fused else None)  # fmt: skip
+                             pre if bal is not None else None)  # fmt: skip
             if bal is None:
-                self._rkl2(0.5 * dt, s)
+                pre = self._rkl2(0.5 * dt, s, into_q=not filtered)
         else:
-            full = self._rk4(dt, t, tau, self.gas.mu, self.gas.kappa, out=c if fused else None)
-        if self.filter_sigma > 0.0:
+            full = self._rk4(dt, t, tau, self.gas.mu, self.gas.kappa, out=pre)
+        if filtered:
             sigma = self.filter_sigma
             if self.step_independent:  # the filter's strength per unit time, not per step
                 sigma = min(1.0, sigma * dt / self.filter_time)
-            if fused:
-                K.filter_xy(c, q, sigma)
-            else:  # (the Strang split's second RKL2 half ends in q)
-                K.filter_x(q, b, sigma)
-                K.filter_y(b, q, sigma)
+            K.filter_xy(pre, q, sigma)
         self.apply_body(q, t + dt, full, dt)
         if bal is not None:  # the second half after the blend (so that at a steady state it
             # meets the blended state, which the balance holds in place; not the RK4 stage)
@@ -511,8 +509,9 @@ class Solver:
         if "balance" in saved:
             self._balance = (np.array(saved["balance"], dtype=np.float64), np.zeros_like(self.q))
 
-    def _rkl2(self, tau: float, s: int, balance=None, first_half: bool = True) -> None:
-        """s stages of RKL2 on the viscous terms from q over tau, into q. The stages are not
+    def _rkl2(self, tau: float, s: int, balance=None, first_half: bool = True, into_q=True):
+        """s stages of RKL2 on the viscous terms from q over tau, into q (`into_q` False and no
+        balance: left in the last stage's buffer, which is returned). The stages are not
         blended: the body acts through the blends of the inviscid RK4 stages and the step's
         last blend. (Blending RKL2's internal stages, which are extrapolations with weights
         up to 2, and relaxing the body in every sub-step both change the blend's fixed point:
@@ -534,8 +533,9 @@ class Solver:
             prev2, prev1 = prev1, out
         if balance is not None:  # this sub-step's increment: d_A of the step's first, or + it
             K.take_substep(y0, prev1, balance[1], first_half)
-        else:
+        elif into_q:
             y0[:] = prev1
+        return prev1
 
     def _viscous_stage(self, prev1, out, y0, prev2, l0, coef, mode, src=None) -> None:
         """One RKL2 stage (`kernels.viscous_stage`) on the state prev1: its primitives and
