@@ -1,10 +1,11 @@
 """Numba kernels of one time step: primitives, right-hand side, Runge-Kutta update, filter.
 
 Layout: arrays (var, i, j) with j (the y index) contiguous; rows i are spread over threads with
-`prange`.  Each stage makes three passes: primitives (u, v, p, T); the y-derivatives u_y, v_y
-(needed again by the cross terms); and one fused pass that forms the flux divergence, the
-viscous and heat-conduction terms and the sponge.  The discretisation is documented in
-`reference.rhs_numpy`, the plain-numpy oracle the tests compare these kernels with.
+`prange`.  Each stage makes two passes: the primitives (u, v, p, T) with the y-derivatives
+u_y, v_y (needed again by the cross terms) row by row (`primitives_dy`); and one fused pass
+that forms the flux divergence, the viscous and heat-conduction terms and the sponge.  The
+discretisation is documented in `reference.rhs_numpy`, the plain-numpy oracle the tests compare
+these kernels with.
 
 fastmath is limited to contraction and reciprocal flags: NaN/Inf must survive so that a
 diverging run is detected (`scan_state`).
