@@ -46,42 +46,52 @@ _U1, _U2, _U3 = uint64(1), uint64(2), uint64(3)
 _OPTS = dict(cache=True, fastmath=_FM, boundscheck=False, error_model="numpy")
 
 
+@njit(inline="always", **_OPTS)
+def _primitives_row(q, prim, i, gm1, inv_R):
+    """prim[0..3, i, :] = u, v, p, T of row i."""
+    for j in range(uint64(q.shape[2])):
+        ir = 1.0 / q[0, i, j]
+        u = q[1, i, j] * ir
+        v = q[2, i, j] * ir
+        p = gm1 * (q[3, i, j] - 0.5 * (q[1, i, j] * u + q[2, i, j] * v))
+        prim[0, i, j] = u
+        prim[1, i, j] = v
+        prim[2, i, j] = p
+        prim[3, i, j] = p * ir * inv_R
+
+
+@njit(inline="always", **_OPTS)
+def _y_derivatives_row(prim, dy, i, iy):
+    """dy[0..1, i, :] = u_y, v_y of row i (4th order) at interior j."""
+    for j in range(_U2, uint64(prim.shape[2]) - _U2):
+        c = iy[j] * (1.0 / 12.0)
+        dy[0, i, j] = c * (
+            prim[0, i, j - _U2]
+            - 8.0 * prim[0, i, j - _U1]
+            + 8.0 * prim[0, i, j + _U1]
+            - prim[0, i, j + _U2]
+        )
+        dy[1, i, j] = c * (
+            prim[1, i, j - _U2]
+            - 8.0 * prim[1, i, j - _U1]
+            + 8.0 * prim[1, i, j + _U1]
+            - prim[1, i, j + _U2]
+        )
+
+
 @njit(parallel=True, **_OPTS)
 def primitives(q, prim, gm1, R):
     """prim[0..3] = u, v, p, T from q = (rho, rho u, rho v, E)."""
-    nx, ny = q.shape[1], q.shape[2]
     inv_R = 1.0 / R
-    for i in prange(nx):
-        for j in range(uint64(ny)):
-            ir = 1.0 / q[0, i, j]
-            u = q[1, i, j] * ir
-            v = q[2, i, j] * ir
-            p = gm1 * (q[3, i, j] - 0.5 * (q[1, i, j] * u + q[2, i, j] * v))
-            prim[0, i, j] = u
-            prim[1, i, j] = v
-            prim[2, i, j] = p
-            prim[3, i, j] = p * ir * inv_R
+    for i in prange(q.shape[1]):
+        _primitives_row(q, prim, i, gm1, inv_R)
 
 
 @njit(parallel=True, **_OPTS)
 def y_derivatives(prim, dy, iy):
     """dy[0] = u_y, dy[1] = v_y (4th order) at interior j, every row i."""
-    nx, ny = prim.shape[1], prim.shape[2]
-    for i in prange(nx):
-        for j in range(_U2, uint64(ny) - _U2):
-            c = iy[j] * (1.0 / 12.0)
-            dy[0, i, j] = c * (
-                prim[0, i, j - _U2]
-                - 8.0 * prim[0, i, j - _U1]
-                + 8.0 * prim[0, i, j + _U1]
-                - prim[0, i, j + _U2]
-            )
-            dy[1, i, j] = c * (
-                prim[1, i, j - _U2]
-                - 8.0 * prim[1, i, j - _U1]
-                + 8.0 * prim[1, i, j + _U1]
-                - prim[1, i, j + _U2]
-            )
+    for i in prange(prim.shape[1]):
+        _y_derivatives_row(prim, dy, i, iy)
 
 
 @njit(parallel=True, **_OPTS)
@@ -89,32 +99,10 @@ def primitives_dy(q, prim, dy, gm1, R, iy):
     """`primitives` then `y_derivatives` row by row in one pass: the y-derivatives read the
     row of u, v just written (still in L1) instead of a second sweep over prim, and one
     parallel launch fewer. The same arithmetic, so the same bits."""
-    nx, ny = q.shape[1], q.shape[2]
     inv_R = 1.0 / R
-    for i in prange(nx):
-        for j in range(uint64(ny)):
-            ir = 1.0 / q[0, i, j]
-            u = q[1, i, j] * ir
-            v = q[2, i, j] * ir
-            p = gm1 * (q[3, i, j] - 0.5 * (q[1, i, j] * u + q[2, i, j] * v))
-            prim[0, i, j] = u
-            prim[1, i, j] = v
-            prim[2, i, j] = p
-            prim[3, i, j] = p * ir * inv_R
-        for j in range(_U2, uint64(ny) - _U2):
-            c = iy[j] * (1.0 / 12.0)
-            dy[0, i, j] = c * (
-                prim[0, i, j - _U2]
-                - 8.0 * prim[0, i, j - _U1]
-                + 8.0 * prim[0, i, j + _U1]
-                - prim[0, i, j + _U2]
-            )
-            dy[1, i, j] = c * (
-                prim[1, i, j - _U2]
-                - 8.0 * prim[1, i, j - _U1]
-                + 8.0 * prim[1, i, j + _U1]
-                - prim[1, i, j + _U2]
-            )
+    for i in prange(q.shape[1]):
+        _primitives_row(q, prim, i, gm1, inv_R)
+        _y_derivatives_row(prim, dy, i, iy)
 
 
 RHS_ONLY, RK_FIRST, RK_MIDDLE, RK_LAST = -1, 0, 1, 2
