@@ -378,7 +378,8 @@ class Solver:
         viscous half-step after the blend, and the balance updated last).
 
         The step start q is the RK4 base state; the stages alternate between two buffers
-        (b, c) and the last one writes the new state back into q (it is no longer read).
+        (b, c) and the last one writes the new state back into q (it is no longer read), or
+        into c when the filter follows, which then reads it from there into q.
         With `tau` (`local_time_steps`) each node advances by its own tau[i, j], and the time
         by dt, the step of the body's nodes (a steady body: the blends use its time)."""
         t = self.t
