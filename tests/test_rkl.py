@@ -390,7 +390,7 @@ def test_the_filter_time_needs_the_step_independent_blend_and_explicit_is_droppe
     assert "filter_time" not in validate_case(case)["numerics"]
 
 
-def test_the_acoustic_filter_time_is_the_free_stream_acoustic_step_and_sets_the_filter():
+def test_the_acoustic_filter_time_is_the_free_stream_acoustic_step():
     """filter_time: acoustic clocks the filter by the grid's acoustic stable step in the free
     stream (reference: cfl 1.2 over the largest (|u| + a)/dx + a/dy at rest); the explicit
     clock is the blend's time scale, viscous limit included, so on a viscous-limited grid the

@@ -124,7 +124,7 @@ def _common_attrs(case: dict, solver) -> dict:
         viscous_split=case["time"].get("split", "strang"),
         step_independent=int(case["numerics"].get("step_independent", False)),
         blend_time=solver.blend_time,
-        filter_time_scale=case["numerics"].get("filter_time", "explicit"),
+        filter_time_scale=solver.filter_time_scale,
         filter_time=solver.filter_time,
         case_yaml=case_yaml(case),
         bdim_order=b["bdim_order"],

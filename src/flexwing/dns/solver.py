@@ -390,18 +390,18 @@ class Solver:
                 self._start = np.empty_like(self.q)
             self._start[:] = self.q
         q = self.q
-        # the filter reads the state before it from where the step left it (the RK4 step's
-        # last stage writes into self._c; the Strang split's second RKL2 half stays in its
-        # last stage's buffer) into q, in one pass (`kernels.filter_xy`)
+        strang = split and bal is None  # (its second RKL2 half comes before the filter)
+        # the filter reads the state before it from where the step left it, into q in one pass
+        # (`kernels.filter_xy`): the RK4 step's last stage writes into self._c when the filter
+        # follows it; the Strang split's second RKL2 half stays in its last stage's buffer
         filtered = self.filter_sigma > 0.0
-        pre = self._c if filtered else None
+        pre = self._c if filtered and not strang else None
         if split:
             s = self.rkl_stage_count(0.5 * dt)
             self._rkl2(0.5 * dt, s, bal)
             # the inviscid specialisation of rhs_stage
-            full = self._rk4(dt, t, None, None, None, None if bal is None else bal[0],
-                             pre if bal is not None else None)  # fmt: skip
-            if bal is None:
+            full = self._rk4(dt, t, None, None, None, None if bal is None else bal[0], pre)
+            if strang:
                 pre = self._rkl2(0.5 * dt, s, into_q=not filtered)
         else:
             full = self._rk4(dt, t, tau, self.gas.mu, self.gas.kappa, out=pre)
