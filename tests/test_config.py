@@ -113,8 +113,9 @@ def test_paper_config_reproduces_the_paper(default):
 
 def test_converged_profile_runs_the_lean_s2_grid_with_rkl2_and_the_step_independent_blend():
     """config/converged.yaml is the campaign on the 0.9 % lean family's s2 grid (one definition
-    of that grid: the study's), RKL2 with the rebalanced split and the step-independent blend in
-    every DNS case, and at least two sine frequencies per mode (issue 20, section 4)."""
+    of that grid: the study's), the BDIM kernel 1.5 cells wide, RKL2 with the rebalanced split
+    and the step-independent blend in every DNS case, and at least two sine frequencies per mode
+    (issue 20, section 4)."""
     conv = load("config/converged.yaml")
     s2 = conv["studies"]["lean_t09"]["grids"]["l090_s2"]
     for job, case in cases.all_cases(conv).items():
@@ -126,6 +127,7 @@ def test_converged_profile_runs_the_lean_s2_grid_with_rkl2_and_the_step_independ
             assert case["time"]["split"] == "rebalanced", job
         assert case["numerics"]["step_independent"] is True, job
         assert case["numerics"]["filter_time"] == "acoustic", job
+        assert case["body"]["kernel_width"] == 1.5, job
     assert len(conv["sine"]["omega"]) >= 2 and conv["modes"] == [1, 2, 3]
 
 

@@ -360,3 +360,30 @@ def test_lean_family_reaches_the_consistent_familys_finest_value_at_2_percent(
     steps = np.diff(values)
     assert np.all(steps > 0)  # monotone: approaches from below
     assert np.all(np.abs(steps[1:]) < np.abs(steps[:-1]))  # converging
+
+
+# config/studies/lean_t09.yaml's four grids with the default 2-cell kernel (docs/validation.md,
+# "At 0.9 %"): the grid-converged camber lift of the 0.9 % plate per unit W, as bands.
+LEAN_T09_CONVERGED = {"mode1": (2.24, 2.27), "mode2": (2.07, 2.09), "mode3": (0.488, 0.493)}
+
+
+@pytest.mark.physics
+@pytest.mark.parametrize("label", ["mode1", "mode2", "mode3"])
+def test_converged_profiles_plate_gives_the_converged_steady_lift(label, tmp_path, campaign_config):
+    """Issue 20, section 4: the converged profile's plate (config/converged.yaml: the BDIM kernel
+    1.5 cells wide) on its grid (the lean s2, 207 x 166) holds modes 1-3 within 1 % of the
+    grid-converged band of the 0.9 % plate. Reference: the four-grid lean study with the
+    default 2-cell kernel (LEAN_T09_CONVERGED; the kernel's half-width shrinks with the grid, so
+    both kernels share the limit). With 2 cells the same run gives mode 3 0.5103 (3.5 % above
+    the band, which this test catches); with 1.5 cells 0.4927 here and 0.4898 on s3, so the
+    narrower kernel converges to the same band. About 1.5 min per mode on two threads."""
+    from pathlib import Path
+
+    config = campaign_config(Path(__file__).parents[1] / "config" / "converged.yaml")
+    case = steady_case(config, "lean_t09", "l090_s2", label)
+    assert case["body"]["kernel_width"] == 1.5
+    case["run"]["progress_seconds"] = 60.0
+    value = steady_coefficients(run_steady(case, tmp_path / "s2.nc"))["coefficient"]
+    lo, hi = LEAN_T09_CONVERGED[label]
+    print(f"{label} on lean s2, kernel 1.5 cells: {value:.5f} (converged {lo}-{hi})")
+    assert 0.99 * lo <= value <= 1.01 * hi
