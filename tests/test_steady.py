@@ -375,8 +375,9 @@ def test_converged_profiles_plate_gives_the_converged_steady_lift(label, tmp_pat
     grid-converged band of the 0.9 % plate. Reference: the four-grid lean study with the
     default 2-cell kernel (LEAN_T09_CONVERGED; the kernel's half-width shrinks with the grid, so
     both kernels share the limit). With 2 cells the same run gives mode 3 0.5103 (3.5 % above
-    the band, which this test catches); with 1.5 cells 0.4927 here and 0.4898 on s3, so the
-    narrower kernel converges to the same band. About 1.5 min per mode on two threads."""
+    the band, which this test catches); with 1.5 cells 0.4927 here and 0.4898 on s3, both in
+    the band (docs/validation.md, "The kernel width on the lean grids"). About 1.5 min per mode
+    on two threads."""
     from pathlib import Path
 
     config = campaign_config(Path(__file__).parents[1] / "config" / "converged.yaml")
