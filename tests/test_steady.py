@@ -5,6 +5,7 @@ import math
 
 import numpy as np
 import pytest
+from conftest import ROOT
 
 from flexwing import plots
 from flexwing.cases import steady_case, study_grid_names
@@ -378,9 +379,7 @@ def test_converged_profiles_plate_gives_the_converged_steady_lift(label, tmp_pat
     the band, which this test catches); with 1.5 cells 0.4927 here and 0.4898 on s3, both in
     the band (docs/validation.md, "The kernel width on the lean grids"). About 1.5 min per mode
     on two threads."""
-    from pathlib import Path
-
-    config = campaign_config(Path(__file__).parents[1] / "config" / "converged.yaml")
+    config = campaign_config(ROOT / "config" / "converged.yaml")
     case = steady_case(config, "lean_t09", "l090_s2", label)
     assert case["body"]["kernel_width"] == 1.5
     case["run"]["progress_seconds"] = 60.0
