@@ -132,7 +132,8 @@ def _cli(case_file, out, base):
 def test_sigkill_resume_matches_uninterrupted_run(base, tmp_path):
     case = dict(
         TINY,
-        time={"t_end": 20.0, "dt_output": 0.01},  # seconds of compute: killed mid-run
+        # a few seconds of compute, killed at its first checkpoint (0.12 s of wall time)
+        time={"t_end": 4.0, "dt_output": 0.01},
         run={"checkpoint_minutes": 0.002, "progress_seconds": 1.0},
     )
     case_file = tmp_path / "case.yaml"
@@ -243,7 +244,7 @@ def test_closed_loop_case_errors_name_the_key(base, tmp_path):
 
 def test_closed_loop_sigkill_resume_matches_uninterrupted_run(base, tmp_path):
     ctrl = _integral_controller(tmp_path / "ctrl.nc")
-    case = _loop_case(t_end=20.0, run={"checkpoint_minutes": 0.002, "progress_seconds": 1.0})
+    case = _loop_case(t_end=4.0, run={"checkpoint_minutes": 0.002, "progress_seconds": 1.0})
     case_file = tmp_path / "case.yaml"
     case_file.write_text(yaml.safe_dump(case))
     ref = run_forced(case, tmp_path / "ref.nc", base, controller=ctrl)
