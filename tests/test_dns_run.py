@@ -129,33 +129,40 @@ def _cli(case_file, out, base):
     ]
 
 
-def test_sigkill_resume_matches_uninterrupted_run(base, tmp_path):
-    case = dict(
-        TINY,
-        # a few seconds of compute, killed at its first checkpoint (0.12 s of wall time)
-        time={"t_end": 4.0, "dt_output": 0.01},
-        run={"checkpoint_minutes": 0.002, "progress_seconds": 1.0},
-    )
-    case_file = tmp_path / "case.yaml"
-    case_file.write_text(yaml.safe_dump(case))
-    ref = run_forced(case, tmp_path / "ref.nc", base)
-    out = tmp_path / "run.nc"
-    ckpt = tmp_path / "run.nc.ckpt.npz"
-    proc = subprocess.Popen(_cli(case_file, out, base), stderr=subprocess.DEVNULL)
+# the killed runs: a few seconds of compute, checkpointed every 0.12 s of wall time
+KILLED_T_END = 4.0
+KILLED_RUN = {"checkpoint_minutes": 0.002, "progress_seconds": 1.0}
+
+
+def _kill_after_first_checkpoint(cmd, out, linger=0.0):
+    """Start the run `cmd` writing `out`, SIGKILL it `linger` seconds after its first checkpoint
+    appears, check that it was killed mid-run (a checkpoint, no output), then resume it."""
+    ckpt = out.with_name(out.name + ".ckpt.npz")
+    proc = subprocess.Popen(cmd, stderr=subprocess.DEVNULL)
     t0 = time.time()
     while not ckpt.exists() and time.time() - t0 < 300 and proc.poll() is None:
         time.sleep(0.01)
     killed = proc.poll() is None
     if killed:
+        time.sleep(linger)
         os.kill(proc.pid, signal.SIGKILL)
     proc.wait()
     assert killed, "the run finished before it could be killed; make it longer"
     assert ckpt.exists() and not out.exists()
-    subprocess.run(_cli(case_file, out, base), check=True, stderr=subprocess.DEVNULL)
+    subprocess.run(cmd, check=True, stderr=subprocess.DEVNULL)
+    assert not ckpt.exists()
+
+
+def test_sigkill_resume_matches_uninterrupted_run(base, tmp_path):
+    case = dict(TINY, time={"t_end": KILLED_T_END, "dt_output": 0.01}, run=KILLED_RUN)
+    case_file = tmp_path / "case.yaml"
+    case_file.write_text(yaml.safe_dump(case))
+    ref = run_forced(case, tmp_path / "ref.nc", base)
+    out = tmp_path / "run.nc"
+    _kill_after_first_checkpoint(_cli(case_file, out, base), out)
     with xr.open_dataset(out) as ds:
         assert np.abs(ds.cl.values - ref.cl.values).max() <= 1e-12
         assert np.abs(ds.cl_kernel.values - ref.cl_kernel.values).max() <= 1e-12
-    assert not ckpt.exists()
 
 
 def test_cli_rejects_bad_case_before_compute(tmp_path, run_cli):
@@ -244,27 +251,15 @@ def test_closed_loop_case_errors_name_the_key(base, tmp_path):
 
 def test_closed_loop_sigkill_resume_matches_uninterrupted_run(base, tmp_path):
     ctrl = _integral_controller(tmp_path / "ctrl.nc")
-    case = _loop_case(t_end=4.0, run={"checkpoint_minutes": 0.002, "progress_seconds": 1.0})
+    case = _loop_case(t_end=KILLED_T_END, run=KILLED_RUN)
     case_file = tmp_path / "case.yaml"
     case_file.write_text(yaml.safe_dump(case))
     ref = run_forced(case, tmp_path / "ref.nc", base, controller=ctrl)
     out = tmp_path / "run.nc"
-    ckpt = tmp_path / "run.nc.ckpt.npz"
     cmd = _cli(case_file, out, base) + ["--controller", str(ctrl)]
-    proc = subprocess.Popen(cmd, stderr=subprocess.DEVNULL)
-    t0 = time.time()
-    while not ckpt.exists() and time.time() - t0 < 300 and proc.poll() is None:
-        time.sleep(0.01)
-    killed = proc.poll() is None
-    if killed:
-        time.sleep(0.5)  # past a few samples, so that the controller state is not the initial
-        os.kill(proc.pid, signal.SIGKILL)
-    proc.wait()
-    assert killed, "the run finished before it could be killed; make it longer"
-    assert ckpt.exists() and not out.exists()
-    subprocess.run(cmd, check=True, stderr=subprocess.DEVNULL)
+    # killed past a few samples, so that the controller state is not the initial one
+    _kill_after_first_checkpoint(cmd, out, linger=0.5)
     with xr.open_dataset(out) as ds:
         assert np.abs(ds.cl.values - ref.cl.values).max() <= 1e-12
         np.testing.assert_array_equal(ds["cl_measured"].values, ref["cl_measured"].values)
         np.testing.assert_array_equal(ds["W"].values, ref["W"].values)
-    assert not ckpt.exists()
