@@ -44,7 +44,11 @@ def test_hankel_singular_values_are_those_of_the_gramians():
     # AMD EPYC host, where a 40-digit (mpmath) reference put hankel_singular_values within 5e-11
     Lc = sla.cholesky(0.5 * (Wc + Wc.T), lower=True)
     ref = np.sqrt(np.sort(np.linalg.eigvalsh(Lc.T @ Wo @ Lc))[::-1])
-    np.testing.assert_allclose(hankel_singular_values(A, B, C), ref, rtol=1e-6)
+    # bound: both start from the same Gramians, so the round-off is that of the eigenproblem,
+    # n eps ||Wc|| ||Wo|| on the squares (Weyl), halved over sigma by the square root
+    n, eps = A.shape[0], np.finfo(float).eps
+    tol = n * eps * np.linalg.norm(Wc, 2) * np.linalg.norm(Wo, 2) / (2.0 * ref)
+    np.testing.assert_array_less(np.abs(hankel_singular_values(A, B, C) - ref), tol)
 
 
 def test_truncation_error_is_within_glovers_bound_and_full_order_is_exact():
@@ -127,9 +131,9 @@ def test_full_order_reduction_is_the_balanced_realisation_of_a_badly_scaled_mode
     scaling of the identified states (a state scaled by 1e6 gave the servo's Riccati solver an
     unsolvable problem): the same transfer function, equal diagonal Gramians (the Hankel
     singular values) and so, from the two Lyapunov equations with Wc = Wo = diag(hsv),
-    ||B||_F^2 = -2 tr(A Sigma) = ||C||_F^2. Tolerances: round-off of the transformation and of
-    the Lyapunov solves on a system whose singular values span 1e5 (1e-9 on the response,
-    1e-8 on the Gramians and the norms)."""
+    ||B||_F^2 = -2 tr(A Sigma) = ||C||_F^2. Tolerances: round-off of the balancing
+    transformation T (eps cond(T)) through the conditioning of the resolvent and of the
+    Lyapunov operator, absolute against the largest singular value."""
     A, B, C = _random_stable()
     S = np.diag(np.logspace(0, 6, A.shape[0]))  # states of scales 1 ... 1e6
     As, Bs, Cs = np.linalg.solve(S, A @ S), np.linalg.solve(S, B), C @ S
@@ -138,13 +142,30 @@ def test_full_order_reduction_is_the_balanced_realisation_of_a_badly_scaled_mode
                        hsv=np.zeros(A.shape[0]), order=A.shape[0], order_reason="test",
                        diagnostics={}, input="mode1", mach=0.2)  # fmt: skip
     bal = reduce_model(model, model.order)
+    n, eps, eye = A.shape[0], np.finfo(float).eps, np.eye(A.shape[0])
+    # T: the balancing transformation of the well-scaled (A, B, C), of which the model is a
+    # diagonal rescaling (exact but for one rounding per entry); square-root method
+    Lc0, Lo0 = (sla.cholesky(sla.solve_continuous_lyapunov(M, -N @ N.T), lower=True)
+                for M, N in ((A, B), (A.T, C.T)))  # fmt: skip
+    _, s0, Vt0 = np.linalg.svd(Lo0.T @ Lc0)
+    cond_T = np.linalg.cond(Lc0 @ Vt0.T / np.sqrt(s0))
     w = np.logspace(-3, 3, 400)
     G = _tf(A, B, C, w)
-    assert np.max(np.abs(_tf(bal.A, bal.B, bal.C, w) - G)) < 1e-9 * np.max(np.abs(G))
+    # bound: the realisation's round-off n eps cond(T), amplified by the resolvent's conditioning
+    cond_R = max(np.linalg.cond(1j * wi * eye - bal.A) for wi in w)
+    assert np.max(np.abs(_tf(bal.A, bal.B, bal.C, w) - G)) < (
+        n * eps * cond_T * cond_R * np.max(np.abs(G))
+    )
     Wc = sla.solve_continuous_lyapunov(bal.A, -bal.B @ bal.B.T)
     Wo = sla.solve_continuous_lyapunov(bal.A.T, -bal.C.T @ bal.C)
     hsv = hankel_singular_values(A, B, C)
-    np.testing.assert_allclose(np.diag(Wc), hsv, rtol=1e-8)
-    np.testing.assert_allclose(Wc, Wo, atol=1e-8 * hsv[0])
-    assert np.linalg.norm(bal.C) == pytest.approx(np.linalg.norm(bal.B), rel=1e-8)
+    # bound: round-off of the realisation, n eps cond(T), through the Lyapunov operator
+    # I (x) A + A (x) I (condition cond_L), absolute, relative to the largest Gramian entry
+    cond_L = np.linalg.cond(np.kron(eye, bal.A) + np.kron(bal.A, eye))
+    tol = n * eps * cond_T * cond_L * hsv.max()
+    np.testing.assert_allclose(np.diag(Wc), hsv, rtol=0, atol=tol)
+    np.testing.assert_allclose(Wc, Wo, rtol=0, atol=tol)
+    # ||B||_F^2 - ||C||_F^2 = -2 tr(A (Wc - Wo)) <= 2 ||A||_F ||Wc - Wo||_F <= 2 ||A||_F n tol
+    nB2, nC2 = np.linalg.norm(bal.B) ** 2, np.linalg.norm(bal.C) ** 2
+    assert abs(nB2 - nC2) <= 2.0 * np.linalg.norm(bal.A) * n * tol
     assert "balanced realisation" in bal.order_reason
