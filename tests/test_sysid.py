@@ -105,7 +105,9 @@ def test_control_era_first_sample_is_D_and_default_hankel_is_2r():
     Y = _markov(sysd, 17)  # 4r + 1 samples for r = 4
     model, S = control.eigensys_realization(Y[None, None, :], 4)
     assert model.D[0, 0] == pytest.approx(0.7)  # D is the first sample, not fitted
-    np.testing.assert_allclose(_markov(model, 17), Y, rtol=1e-8, atol=1e-10)
+    # bound: eps per Markov parameter through the realisation's conditioning S[0] / S[r - 1]
+    tol = Y.size * np.finfo(float).eps * S[0] / S[3] * np.abs(Y).max()
+    np.testing.assert_allclose(_markov(model, 17), Y, rtol=0, atol=tol)
     with pytest.raises(ValueError):  # m = n = 2r by default: 4r + 1 samples needed
         control.eigensys_realization(Y[None, None, :16], 4)
 
@@ -115,9 +117,15 @@ def test_control_era_dt_scales_B_not_D():
     T = np.arange(40) * 0.1
     resp = control.impulse_response(sysd, T)  # unit-area impulse: u[0] = 1/dt
     YY = np.asarray(resp.outputs).reshape(1, 1, -1)
-    np.testing.assert_allclose(YY[0, 0, :], _markov(sysd, 40) / 0.1, rtol=1e-10)
-    model, _ = control.eigensys_realization(YY, 4, dt=0.1)
-    np.testing.assert_allclose(_markov(model, 40)[1:], _markov(sysd, 40)[1:], rtol=1e-6)
+    ref = _markov(sysd, 40) / 0.1
+    # bound: one rounding per step of x <- A x (A normal here), absolute against the largest
+    # sample: the response oscillates through zero, where no relative tolerance holds
+    eps = np.finfo(float).eps
+    np.testing.assert_allclose(YY[0, 0, :], ref, rtol=0, atol=T.size * eps * np.abs(ref).max())
+    model, S = control.eigensys_realization(YY, 4, dt=0.1)
+    # bound: eps per Markov parameter through the realisation's conditioning S[0] / S[r - 1]
+    tol = T.size * eps * S[0] / S[3] * np.abs(_markov(sysd, 40)).max()
+    np.testing.assert_allclose(_markov(model, 40)[1:], _markov(sysd, 40)[1:], rtol=0, atol=tol)
     assert model.D[0, 0] == pytest.approx(0.7 / 0.1)  # D is NOT rescaled: off by 1/dt
 
 
@@ -161,11 +169,14 @@ def test_block_era_matches_control_on_consecutive_lags():
     Y = _markov(sysd, 41)
     ref, S_ref = control.eigensys_realization(Y[None, None, :], 4, m=19, n=19)
     res = era.era_svd(Y, np.arange(20), np.arange(20))
-    np.testing.assert_allclose(res.s[:4], S_ref[:4], rtol=1e-10)
+    # bound: singular values of the same Hankel matrix, Weyl: n eps ||H||_2, absolute
+    eps = np.finfo(float).eps
+    np.testing.assert_allclose(res.s[:4], S_ref[:4], rtol=0, atol=res.s.size * eps * S_ref[0])
     Ad, Bd, Cd = era.era_realize(res, 4)
-    np.testing.assert_allclose(
-        markov_from_discrete(Ad, Bd, Cd, 40), _markov(ref, 41)[1:], rtol=1e-8, atol=1e-12
-    )
+    # bound: eps per Markov parameter through the realisation's conditioning S[0] / S[r - 1]
+    Yr = _markov(ref, 41)[1:]
+    tol = Yr.size * eps * S_ref[0] / S_ref[3] * np.abs(Yr).max()
+    np.testing.assert_allclose(markov_from_discrete(Ad, Bd, Cd, 40), Yr, rtol=0, atol=tol)
 
 
 def test_block_era_exact_on_sparse_blocks_and_d2c():
@@ -176,10 +187,24 @@ def test_block_era_exact_on_sparse_blocks_and_d2c():
     edges = era.block_edges((Y.size - 3) // 2, 200, 50)
     assert edges[:3].tolist() == [0, 1, 2] and edges.size <= 201
     res = era.era_svd(Y, edges, edges)
-    assert res.s[3] < 1e-10 * res.s[0]
+    # bound: the rounding of the block sums, eps times the four double-cumsum terms of each
+    # entry (times its weight), in Frobenius norm; the exact matrix has rank 3, so
+    # s[3] <= ||dH|| (Weyl)
+    eps = np.finfo(float).eps
+    P2 = np.concatenate([[0.0], np.cumsum(np.concatenate([[0.0], np.cumsum(Y)]))])
+    a0, a1, b0, b1 = edges[:-1, None], edges[1:, None], edges[None, :-1], edges[None, 1:]
+    terms = sum(np.abs(P2[1 + a + b]) for a in (a0, a1) for b in (b0, b1))
+    dH = eps * np.linalg.norm(terms / np.sqrt(res.wr[:, None] * res.wc[None, :]))
+    assert res.s[3] < dH
     Adi, Bdi, Cdi = era.era_realize(res, 3)
     Ac = d2c_impulse_invariant(Adi, dt)
-    np.testing.assert_allclose(np.sort(np.linalg.eigvals(Ac).real), [-3.0, -0.5, -0.02], rtol=1e-7)
+    # bound: Bauer-Fike, |d mu| <= cond(V) ||dAd|| with ||dAd|| <= 2 (||dH0|| + ||dH1||) / s[r - 1],
+    # through the logarithm (d lambda = d mu / (mu dt)), absolute
+    mu, V = np.linalg.eig(Adi)
+    tol = np.linalg.cond(V) * 4.0 * dH / res.s[2] / (np.abs(mu).min() * dt)
+    np.testing.assert_allclose(
+        np.sort(np.linalg.eigvals(Ac).real), [-3.0, -0.5, -0.02], rtol=0, atol=tol
+    )
     with pytest.raises(ValueError, match="negative real|non-positive"):
         d2c_impulse_invariant(np.array([[-0.5]]), dt)
 
@@ -380,5 +405,10 @@ def test_refine_jacobian_matches_finite_differences():
     r = np.array([1.0, -2.0, 0.5, 3.0]) @ X + 0.3 * u
     lam0 = np.array([-2.5, -0.8 + 1.8j, -0.8 - 1.8j, -30.0])
     res = refine.refine_poles(t, r, u, np.zeros_like(u), t <= 0.15, lam0, slowest=0.1, fastest=1e3)
-    np.testing.assert_allclose(np.sort_complex(res.lam), np.sort_complex(lam), rtol=1e-5)
+    assert "termination condition is satisfied" in res.status  # converged, not out of nfev
+    # bound: the optimiser's own xtol (refine_poles' 1e-6) on its parameters, the logarithms
+    # of the rates and frequencies: relative on lambda, xtol (xtol + ||p||)
+    p = np.log(np.abs(np.concatenate([lam.real[lam.imag >= 0], lam.imag[lam.imag > 0]])))
+    tol = 1e-6 * (1e-6 + np.linalg.norm(p))
+    np.testing.assert_allclose(np.sort_complex(res.lam), np.sort_complex(lam), rtol=tol)
     assert res.cost < 1e-6 * res.cost0
