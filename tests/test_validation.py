@@ -222,9 +222,14 @@ def test_mixed_order_extrapolation_recovers_a_first_plus_second_order_law():
     h = np.array([0.0104, 0.0069, 0.0052, 0.0041])
     f = 1.83 + 17.0 * h - 615.0 * h**2
     fit = validation.mixed_order_extrapolation(f, h)
-    assert fit["extrapolated"] == pytest.approx(1.83, abs=1e-12)
-    assert fit["a"] == pytest.approx(17.0, rel=1e-8) and fit["b"] == pytest.approx(-615, rel=1e-8)
-    assert fit["sigma"] < 1e-12 and abs(fit["holdout_error"]) < 1e-12
+    from bounds import holdout_tol, lstsq_coef_tol, lstsq_tol
+
+    # bounds: n eps cond(M) ||c|| through the basis, at h = 0, per coefficient, at the points
+    assert fit["extrapolated"] == pytest.approx(1.83, abs=lstsq_tol(h, f, (0, 1, 2), 0.0))
+    _, tol_a, tol_b = lstsq_coef_tol(h, f, (0, 1, 2))
+    assert fit["a"] == pytest.approx(17.0, abs=tol_a) and fit["b"] == pytest.approx(-615, abs=tol_b)
+    assert fit["sigma"] < lstsq_tol(h, f, (0, 1, 2), h)
+    assert abs(fit["holdout_error"]) < holdout_tol(h, f, (0, 1, 2), 0.0)
     assert fit["gci_fine"] == pytest.approx(1.25 * abs(f[-1] - 1.83) / f[-1], rel=1e-9)
     assert validation.grid_convergence(f[1:], h[1:])["order"] < 0.5  # the false low order
 
@@ -258,10 +263,17 @@ def test_least_squares_law_evaluates_a_fractional_power_law_at_a_target():
     t = np.array([0.0855, 0.06, 0.0428, 0.03])
     f = 2.0 + 3.0 * np.sqrt(t) - 5.0 * t
     law = validation.least_squares_law(t, f, (0, 0.5, 1), 0.009)
-    assert law["prediction"] == pytest.approx(2.0 + 3.0 * math.sqrt(0.009) - 0.045, rel=1e-12)
-    assert law["coefficients"] == pytest.approx([2.0, 3.0, -5.0], rel=1e-8)
-    assert law["sigma"] < 1e-12 and abs(law["holdout_error"]) < 1e-12
-    assert law["prediction_stderr"] < 1e-12
+    from bounds import holdout_tol, lstsq_coef_tol, lstsq_tol, stderr_factor
+
+    # bounds: n eps cond(M) ||c|| through the basis, at the target, per coefficient, at the points
+    p = (0, 0.5, 1)
+    exact = 2.0 + 3.0 * math.sqrt(0.009) - 0.045
+    assert law["prediction"] == pytest.approx(exact, abs=lstsq_tol(t, f, p, 0.009))
+    err = np.abs(np.array(law["coefficients"]) - [2.0, 3.0, -5.0])
+    np.testing.assert_array_less(err, lstsq_coef_tol(t, f, p))
+    assert law["sigma"] < lstsq_tol(t, f, p, t)
+    assert abs(law["holdout_error"]) < holdout_tol(t, f, p, 0.009)
+    assert law["prediction_stderr"] < lstsq_tol(t, f, p, t) * stderr_factor(t, p, 0.009)
     linear = validation.least_squares_law(t, f, (0, 1), 0.009)
     assert linear["sigma"] > 1e-3 and abs(linear["holdout_error"]) > 1e-3
 
