@@ -2,10 +2,13 @@
 steady run of a held plate."""
 
 import math
+import warnings
 
 import numpy as np
 import pytest
+from bounds import holdout_tol, lstsq_coef_tol, lstsq_tol
 from conftest import ROOT
+from scipy import integrate
 
 from flexwing import plots
 from flexwing.cases import steady_case, study_grid_names
@@ -13,6 +16,7 @@ from flexwing.dns import CaseError
 from flexwing.dns.forces import control_volume_forces
 from flexwing.dns.run import run_steady
 from flexwing.steady import (
+    THICKNESS_LAWS,
     flat_plate_slope,
     glauert_lift,
     inviscid_reference,
@@ -65,13 +69,20 @@ def test_momentum_balance_face_outside_grid_is_an_error():
 
 def test_thin_airfoil_closed_form_matches_glauert_quadrature_and_literature():
     """Reference: the anchors' table (+11.19, -12.01, +16.68, -17.39, +20.85, -21.46) and an
-    independent quadrature of Glauert's A0, A1 for the slope W k pi cos(k pi x); 5e-3 / 1e-9."""
+    independent quadrature of Glauert's A0, A1 for the slope W k pi cos(k pi x); 5e-3 (the
+    table's digits) / quad's accuracy."""
     table = [11.19, -12.01, 16.68, -17.39, 20.85, -21.46]
+    epsabs, eps = 1e-12, np.finfo(float).eps
     for k, ref in enumerate(table, start=1):
         closed = thin_airfoil_camber_lift(k)
-        quad = glauert_lift(lambda x, k=k: k * math.pi * math.cos(k * math.pi * x))
+        with warnings.catch_warnings():  # quad reaching its epsabs is part of the check
+            warnings.simplefilter("error", integrate.IntegrationWarning)
+            quad = glauert_lift(lambda x, k=k: k * math.pi * math.cos(k * math.pi * x),
+                                epsabs=epsabs, epsrel=0.0)  # fmt: skip
         assert closed == pytest.approx(ref, abs=5e-3)
-        assert closed == pytest.approx(quad, rel=1e-9)
+        # bound: C_L = 2 pi alpha - 2 i0 + 2 i1, each integral to quad's epsabs, and the closed
+        # form 2 k pi^2 (sin z J1 - cos z J0) to a few eps of its terms
+        assert closed == pytest.approx(quad, abs=4 * epsabs + 8 * k * math.pi**2 * eps)
     # the flat plate: 2 pi per radian, and Prandtl-Glauert at M = 0.2
     assert glauert_lift(lambda x: 0.0, alpha=1.0) == pytest.approx(2 * math.pi, rel=1e-12)
     assert flat_plate_slope(0.2) == pytest.approx(2 * math.pi / math.sqrt(0.96), rel=1e-12)
@@ -167,10 +178,15 @@ def test_steady_table_rows(pitched, tmp_path):
     assert row["extrapolated"] == pytest.approx(
         up.attrs["cl_cv"] / up.attrs["input_pitch"], rel=1e-6
     )
-    # a pure h^2 law: the first- plus second-order fit is exact on four grids, with a = 0
-    assert row["mixed_extrapolated"] == pytest.approx(row["extrapolated"], rel=1e-9)
-    assert row["mixed_sigma"] < 1e-12 and abs(row["mixed_holdout_error"]) < 1e-12
-    assert abs(row["mixed_a"]) < 1e-9
+    # a pure h^2 law: the first- plus second-order fit is exact on four grids, with a = 0;
+    # bounds: n eps cond(M) ||c|| through the basis (tests/bounds.py), at h = 0, at the grids
+    h, vals = [row[f"{g}_dx_min"] for g in "abcd"], [row[g] for g in "abcd"]
+    f0 = up.attrs["cl_cv"] / up.attrs["input_pitch"]
+    tol = lstsq_tol(h, vals, (0, 1, 2), 0.0) + 4 * np.finfo(float).eps * abs(f0)  # + f0's own
+    assert row["mixed_extrapolated"] == pytest.approx(f0, abs=tol)
+    assert row["mixed_sigma"] < lstsq_tol(h, vals, (0, 1, 2), h)
+    assert abs(row["mixed_holdout_error"]) < holdout_tol(h, vals, (0, 1, 2), 0.0)
+    assert abs(row["mixed_a"]) < lstsq_coef_tol(h, vals, (0, 1, 2))[1]
     assert row["thickness"] == up.attrs["thickness"]
     assert row["inviscid"] == pytest.approx(flat_plate_slope(0.2))
     fig = plots.steady_lift_figure(table, ["a", "b", "c", "d"])
@@ -188,8 +204,11 @@ def test_thickness_trend_holdout_tells_the_laws_apart():
     laws = {r["law"]: r for r in thickness_trend(t, f, 0.009)}
     assert set(laws) == {"t", "t+t^2", "sqrt(t)", "sqrt(t)+t"}
     for name in ("t", "t+t^2", "sqrt(t)+t"):
-        assert laws[name]["prediction"] == pytest.approx(2.2 - 0.054, rel=1e-10)
-        assert abs(laws[name]["holdout_error"]) < 1e-10
+        # bounds: n eps cond(M) ||c|| through each law's basis (tests/bounds.py), at the target
+        p = THICKNESS_LAWS[name]
+        tol = lstsq_tol(t, f, p, 0.009)
+        assert laws[name]["prediction"] == pytest.approx(2.2 - 0.054, abs=tol)
+        assert abs(laws[name]["holdout_error"]) < holdout_tol(t, f, p, 0.009)
     assert abs(laws["sqrt(t)"]["holdout_error"]) > 1e-3
     assert all(r["holdout_thickness"] == 0.03 for r in laws.values())
     # two thicknesses: only the two-term laws, exactly determined
@@ -214,7 +233,9 @@ def test_thickness_trend_table_gathers_one_study_per_thickness():
     table = thickness_trend_table(tables, 0.009)
     assert list(table["input"].unique()) == ["mode1", "mode2"]
     row = table[(table["input"] == "mode1") & (table["law"] == "t")].iloc[0]
-    assert row["prediction"] == pytest.approx(2.0 - 0.045, rel=1e-10)
+    # bound: n eps cond(M) ||c|| through the law's basis (tests/bounds.py), at the target
+    tol = lstsq_tol(ts, [2.0 - 5.0 * t for t in ts], (0, 1), 0.009)
+    assert row["prediction"] == pytest.approx(2.0 - 0.045, abs=tol)
     assert row["f_0.03"] == pytest.approx(1.85) and row["inviscid"] == 11.5
     assert list(table.columns[-8:]) == [
         *("c_0", "c_0.5", "c_1", "c_2"),

@@ -50,16 +50,25 @@ def thin_airfoil_camber_lift(k: int, mach: float = 0.0) -> float:
     return 2.0 * k * math.pi**2 * core * prandtl_glauert(mach)
 
 
-def glauert_lift(slope, alpha: float = 0.0, mach: float = 0.0) -> float:
+def glauert_lift(
+    slope,
+    alpha: float = 0.0,
+    mach: float = 0.0,
+    *,
+    epsabs: float = 1.49e-8,
+    epsrel: float = 1.49e-8,
+) -> float:
     """Thin-airfoil C_L = 2 pi (A0 + A1/2) of a camber line of slope dz/dx = slope(x) at incidence
     alpha, by quadrature: A0 = alpha - (1/pi) int dz/dx dtheta, A1 = (2/pi) int dz/dx cos theta.
+    ``epsabs``, ``epsrel``: the accuracy asked of each integral (scipy.integrate.quad's).
     """
 
     def dz(theta):
         return slope(0.5 * (1.0 - math.cos(theta)))
 
-    i0, _ = integrate.quad(dz, 0.0, math.pi, limit=200)
-    i1, _ = integrate.quad(lambda th: dz(th) * math.cos(th), 0.0, math.pi, limit=200)
+    acc = {"limit": 200, "epsabs": epsabs, "epsrel": epsrel}
+    i0, _ = integrate.quad(dz, 0.0, math.pi, **acc)
+    i1, _ = integrate.quad(lambda th: dz(th) * math.cos(th), 0.0, math.pi, **acc)
     a0 = alpha - i0 / math.pi
     a1 = 2.0 * i1 / math.pi
     return 2.0 * math.pi * (a0 + 0.5 * a1) * prandtl_glauert(mach)
