@@ -6,9 +6,11 @@ quadrature; for a velocity linear across the surface the smoothed field is then 
 mu0 F + mu1 dF/dn, so the first-order blend must reproduce the convolution to round-off.
 """
 
+import warnings
+
 import numpy as np
 import pytest
-from scipy.integrate import quad
+from scipy.integrate import IntegrationWarning, quad
 
 from flexwing.dns.bdim import PlateBody, mu0_kernel, mu1_kernel
 from flexwing.dns.gas import Gas
@@ -26,10 +28,15 @@ def _kernel(s):
 def test_moments_equal_quadrature_of_the_kernel(r):
     """A node at signed distance d sees fluid at offsets s > -d along the normal."""
     d = r * EPS
-    m0 = quad(_kernel, -d, EPS)[0]
-    m1 = quad(lambda s: s * _kernel(s), -d, EPS)[0]
-    assert mu0_kernel(np.array(d), EPS) == pytest.approx(m0, abs=1e-12)
-    assert mu1_kernel(np.array(d), EPS) == pytest.approx(m1, abs=1e-12)
+    epsabs = 1e-13  # asked of quad (not its default 1.5e-8); an IntegrationWarning fails the test
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", IntegrationWarning)
+        m0 = quad(_kernel, -d, EPS, epsabs=epsabs, epsrel=0.0)[0]
+        m1 = quad(lambda s: s * _kernel(s), -d, EPS, epsabs=epsabs, epsrel=0.0)[0]
+    # bound: quad's epsabs plus the closed forms' round-off, a few eps of their O(1) terms
+    tol = epsabs + 10 * np.finfo(float).eps
+    assert mu0_kernel(np.array(d), EPS) == pytest.approx(m0, abs=tol)
+    assert mu1_kernel(np.array(d), EPS) == pytest.approx(m1, abs=tol)
 
 
 def test_first_moment_on_the_surface_and_outside_the_band():
