@@ -11,6 +11,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+import scipy.linalg as sla
 from conftest import load_campaign
 
 from flexwing import control as fc
@@ -56,8 +57,21 @@ def test_closed_loop_eigenvalues_are_the_lqr_and_estimator_ones(servo):
     rho = fc.design_checks(servo)["closed_loop_spectral_radius"]
     d = servo.design
     assert rho < 1.0
-    # separation principle: the loop's slowest eigenvalue is the slower of the two designs
-    assert rho == pytest.approx(max(d["lqr_poles_max_abs"], d["estimator_poles_max_abs"]), abs=1e-9)
+    # separation principle: the loop's slowest eigenvalue is the slower of the two designs;
+    # bound: an eigenvalue to n eps ||A|| kappa (first order; kappa = |y| |x| / |y^H x| from the
+    # closed loop's left and right eigenvectors), that of the slowest one, on both sides; the
+    # others (a near-defective pair at 0 has kappa ~ 1e7) stay below it within their own bounds
+    A = np.asarray(fc.closed_loop(servo).A, float)
+    lam, yl, xr = sla.eig(A, left=True, right=True)
+    yx = np.abs(np.sum(yl.conj() * xr, axis=0))
+    kappa = np.linalg.norm(yl, axis=0) * np.linalg.norm(xr, axis=0) / yx
+    err = A.shape[0] * np.finfo(float).eps * np.linalg.norm(A, 2) * kappa
+    top = np.argmax(np.abs(lam))
+    rest = np.arange(lam.size) != top
+    assert np.all(np.abs(lam[rest]) + err[rest] < np.abs(lam[top]) - err[top])
+    assert rho == pytest.approx(
+        max(d["lqr_poles_max_abs"], d["estimator_poles_max_abs"]), abs=2 * err[top]
+    )
 
 
 def test_integral_action_removes_the_steady_error_of_a_mismatched_plant(models, servo):
