@@ -52,3 +52,33 @@ def stderr_factor(x, powers, at) -> float:
     scale = np.abs(x).max()
     M, g = _law_basis(x, powers, scale), _law_basis(at, powers, scale)[0]
     return float(np.sqrt(g @ np.linalg.solve(M.T @ M, g)))
+
+
+def record_least_squares(monkeypatch, module) -> list:
+    """The OptimizeResult of every scipy.optimize.least_squares call made through ``module``."""
+    results, real = [], module.least_squares
+
+    def recorded(*args, **kwargs):
+        results.append(real(*args, **kwargs))
+        return results[-1]
+
+    monkeypatch.setattr(module, "least_squares", recorded)
+    return results
+
+
+def gust_fit_tols(fits, t, v, cl) -> tuple[float, float, float]:
+    """Bounds of flexwing.sysid.gust.identify_gust's result on an exact record (t, v, cl), from
+    its optimiser's own results ``fits`` (record_least_squares): every start converged (status
+    > 0: a termination test met, not max_nfev), and (tol_x, tol_c, tol_misfit) of the best: on
+    the log rates x the Gauss-Newton distance to the minimiser, ||g|| / s_min(J)^2, plus the
+    data's rounding through J, m eps ||cl|| / s_min(J); on c = gain a (linear in the lags X)
+    cond(X) tol_x relative to ||c||; on the nrmse s_max(J) tol_x / ||cl|| + m eps."""
+    from flexwing.sysid.gust import _lags
+
+    assert fits and all(r.status > 0 for r in fits), [r.message for r in fits]
+    best = min(fits, key=lambda r: r.cost)
+    s = np.linalg.svd(best.jac, compute_uv=False)
+    m, ncl = best.jac.shape[0], np.linalg.norm(cl)
+    tol_x = np.linalg.norm(best.grad) / s[-1] ** 2 + m * EPS * ncl / s[-1]
+    tol_c = np.linalg.cond(_lags(np.asarray(t, float), np.asarray(v, float), np.exp(best.x)))
+    return float(tol_x), float(tol_c * tol_x), float(s[0] * tol_x / ncl + m * EPS)

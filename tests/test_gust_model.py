@@ -6,7 +6,9 @@ from __future__ import annotations
 import control
 import numpy as np
 import pytest
+from bounds import gust_fit_tols, record_least_squares
 
+import flexwing.sysid.gust
 from flexwing.disturbance import KUSSNER, GustLiftModel, load_gust_model, save_gust_model
 from flexwing.dns.boundaries import Gust
 from flexwing.sysid.gust import identify_gust
@@ -33,20 +35,30 @@ def test_kussner_function_and_the_model_step_response():
     assert float(control.dcgain(KUSSNER.ss)) == pytest.approx(2 * np.pi, rel=1e-12)
 
 
-def test_identify_gust_recovers_a_known_model_exactly():
+def test_identify_gust_recovers_a_known_model_exactly(monkeypatch):
     """A record made by a known two-lag model (not Kussner's) of the campaign's 1 - cos gust:
-    the fit returns its gain, weights and rates to 1e-6 and a misfit of round-off size."""
+    every start of the optimiser converges, and the fit returns its gain, weights and rates
+    and a misfit of round-off size, to the bounds of the optimiser's own final state
+    (tests/bounds.py: its gradient and Jacobian, and the data's rounding)."""
+    fits = record_least_squares(monkeypatch, flexwing.sysid.gust)
     truth = GustLiftModel(4.2, [0.3, 0.7], [0.4, 3.0])
     t, v, cl = _gust_record(truth)
     got = identify_gust(t, v, cl)
-    assert got.gain == pytest.approx(4.2, rel=1e-6)
-    np.testing.assert_allclose(got.weights, [0.3, 0.7], rtol=1e-6)
-    np.testing.assert_allclose(got.rates, [0.4, 3.0], rtol=1e-6)
-    assert got.info["nrmse"] < 1e-8
-    assert got.info["gain_over_2pi"] == pytest.approx(4.2 / (2 * np.pi), rel=1e-6)
-    # Kussner's own record is Kussner's function: no difference in psi
-    k = identify_gust(*_gust_record(KUSSNER))
-    assert k.info["psi_max_diff_kussner"] < 1e-6
+    tol_x, tol_c, tol_misfit = gust_fit_tols(fits, t, v, cl)
+    # the rates relative to tol_x (x = log b); gain = sum c and a = c / gain (positive weights:
+    # ||c||_1 = gain) relative to tol_c
+    assert got.gain == pytest.approx(4.2, rel=tol_c)
+    np.testing.assert_allclose(got.weights, [0.3, 0.7], rtol=0, atol=2 * tol_c)
+    np.testing.assert_allclose(got.rates, [0.4, 3.0], rtol=tol_x)
+    assert got.info["nrmse"] < tol_misfit
+    assert got.info["gain_over_2pi"] == pytest.approx(4.2 / (2 * np.pi), rel=tol_c)
+    # Kussner's own record is Kussner's function: no difference in psi; bound: psi =
+    # 1 - sum a_i exp(-b_i t) moves by |da_i| + a_i (b_i t exp(-b_i t)) dx_i <= 2 tol_c + tol_x / e
+    fits.clear()
+    record = _gust_record(KUSSNER)
+    k = identify_gust(*record)
+    tol_x, tol_c, _ = gust_fit_tols(fits, *record)
+    assert k.info["psi_max_diff_kussner"] < 2 * (2 * tol_c + tol_x / np.e)
 
 
 def test_identify_gust_fails_on_a_record_without_a_gust():
