@@ -245,7 +245,7 @@ def _reduced_models(ctrl_dir: Path) -> list[str]:
     return models
 
 
-def test_servo_and_control_summary_scripts(tmp_path):
+def test_servo_and_control_summary_scripts(tmp_path, monkeypatch):
     """Both controllers designed by the `servo` rule's script, their loops run on the models
     (as stand-ins for the DNS runs) in the workflow's file layout, and the summary's rows."""
 
@@ -299,10 +299,18 @@ def test_servo_and_control_summary_scripts(tmp_path):
     gust_open["cl"] = ("time", cl_open)
     gust_open.to_netcdf(dns_dir / "gust_open.nc")
     gust_model = str(ctrl_dir / "gust_model.nc")
+    from bounds import gust_fit_tols, record_least_squares
+
+    from flexwing.sysid import gust as gust_fit
+
+    fits = record_least_squares(monkeypatch, gust_fit)
     script("gust_model").main(mock(tmp_path, output=[gust_model], params={"gust": gust_spec},
                                    gust=str(dns_dir / "gust_open.nc")))  # fmt: skip
     fitted = load_gust_model(gust_model)
-    assert fitted.gain == pytest.approx(4.0, rel=1e-6) and fitted.info["nrmse"] < 1e-8
+    # converged, and to the bounds of the optimiser's final state (tests/bounds.py)
+    v_open = Gust(**gust_spec).at_leading_edge(t_fine)
+    _, tol_c, tol_misfit = gust_fit_tols(fits, t_fine, v_open, cl_open)
+    assert fitted.gain == pytest.approx(4.0, rel=tol_c) and fitted.info["nrmse"] < tol_misfit
     summ = SimpleNamespace(
         table=str(tmp_path / "control_summary.csv"),
         png=str(tmp_path / "cl.png"),
@@ -330,7 +338,7 @@ def test_servo_and_control_summary_scripts(tmp_path):
         # the gust model recovered from the open-loop record predicts the same loop
         assert gust["peak_reduction_predicted"] == pytest.approx(gust["peak_reduction"], abs=1e-6)
         assert gust["rms_reduction_predicted"] == pytest.approx(gust["rms_reduction"], abs=1e-6)
-        assert gust["dns_vs_prediction_nrmse_cl"] < 1e-6 and gust["gust_model_nrmse"] < 1e-8
+        assert gust["dns_vs_prediction_nrmse_cl"] < 1e-6 and gust["gust_model_nrmse"] < tol_misfit
     assert Path(summ.png).stat().st_size > 10_000
 
 
