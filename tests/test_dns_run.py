@@ -4,7 +4,6 @@ import os
 import signal
 import subprocess
 import sys
-import time
 
 import numpy as np
 import pytest
@@ -129,28 +128,33 @@ def _cli(case_file, out, base):
     ]
 
 
-# the killed runs: a few seconds of compute, checkpointed every 0.12 s of wall time
-KILLED_T_END = 4.0
-KILLED_RUN = {"checkpoint_minutes": 0.002, "progress_seconds": 1.0}
+# the killed runs: checkpointed every KILL_EVERY solver steps and killed (SIGKILL, by the run
+# itself) right after a given checkpoint, through the test hooks of flexwing.dns.run
+# (_CheckpointClock): the kill point is a step number, whatever the machine's speed or load.
+# The forced TINY run takes ~310 steps to t = 1 (dt ~1e-3 near the ramp's corners), the
+# closed-loop one ~200.
+KILLED_T_END = 1.0
+KILLED_RUN = {"progress_seconds": 1.0}
+KILL_EVERY = 100
 
 
-def _kill_after_first_checkpoint(cmd, out, linger=0.0):
-    """Start the run `cmd` writing `out`, SIGKILL it `linger` seconds after its first checkpoint
-    appears, check that it was killed mid-run (a checkpoint, no output), then resume it."""
+def _kill_at_checkpoint(cmd, out, k):
+    """Run `cmd` (writing `out`) with the hooks: a checkpoint every KILL_EVERY steps, SIGKILL
+    right after the k-th; check that it died of that signal mid-run (a checkpoint at step
+    k * KILL_EVERY, no output), resume it and return the checkpoint it was killed at."""
+    from flexwing.dns.io import load_checkpoint
+
     ckpt = out.with_name(out.name + ".ckpt.npz")
-    proc = subprocess.Popen(cmd, stderr=subprocess.DEVNULL)
-    t0 = time.time()
-    while not ckpt.exists() and time.time() - t0 < 300 and proc.poll() is None:
-        time.sleep(0.01)
-    killed = proc.poll() is None
-    if killed:
-        time.sleep(linger)
-        os.kill(proc.pid, signal.SIGKILL)
-    proc.wait()
-    assert killed, "the run finished before it could be killed; make it longer"
+    env = dict(os.environ, FLEXWING_TEST_CHECKPOINT_EVERY_STEPS=str(KILL_EVERY),
+               FLEXWING_TEST_STOP_AFTER_CHECKPOINT=str(k))  # fmt: skip
+    proc = subprocess.run(cmd, stderr=subprocess.DEVNULL, env=env, timeout=300)
+    assert proc.returncode == -signal.SIGKILL, "the run was not killed at its checkpoint"
     assert ckpt.exists() and not out.exists()
-    subprocess.run(cmd, check=True, stderr=subprocess.DEVNULL)
+    killed_at = load_checkpoint(ckpt)
+    assert int(killed_at["step"]) == k * KILL_EVERY
+    subprocess.run(cmd, check=True, stderr=subprocess.DEVNULL)  # the hooks unset: resume
     assert not ckpt.exists()
+    return killed_at
 
 
 def test_sigkill_resume_matches_uninterrupted_run(base, tmp_path):
@@ -159,8 +163,12 @@ def test_sigkill_resume_matches_uninterrupted_run(base, tmp_path):
     case_file.write_text(yaml.safe_dump(case))
     ref = run_forced(case, tmp_path / "ref.nc", base)
     out = tmp_path / "run.nc"
-    _kill_after_first_checkpoint(_cli(case_file, out, base), out)
+    killed_at = _kill_at_checkpoint(_cli(case_file, out, base), out, k=1)
+    # killed mid-run: some outputs recorded, not all
+    n_out = ref.sizes["time"]
+    assert 0 < int(killed_at["k"]) < n_out
     with xr.open_dataset(out) as ds:
+        assert ds.attrs["steps"] == ref.attrs["steps"]
         assert np.abs(ds.cl.values - ref.cl.values).max() <= 1e-12
         assert np.abs(ds.cl_kernel.values - ref.cl_kernel.values).max() <= 1e-12
 
@@ -257,8 +265,16 @@ def test_closed_loop_sigkill_resume_matches_uninterrupted_run(base, tmp_path):
     ref = run_forced(case, tmp_path / "ref.nc", base, controller=ctrl)
     out = tmp_path / "run.nc"
     cmd = _cli(case_file, out, base) + ["--controller", str(ctrl)]
-    # killed past a few samples, so that the controller state is not the initial one
-    _kill_after_first_checkpoint(cmd, out, linger=0.5)
+    # killed past a few samples, so that the controller state is not the initial one: at its
+    # first checkpoint (step 100, t = 0.5 here: 10 samples of 0.05 taken, a nonzero integrator
+    # state and commands), and before the last sample
+    killed_at = _kill_at_checkpoint(cmd, out, k=1)
+    n_samples = ref.sizes["sample"]
+    assert 4 <= killed_at["loop_measured"].size < n_samples
+    assert np.all(killed_at["loop_x"] != 0.0) and np.any(killed_at["loop_u_mode1"] != 0.0)
+    np.testing.assert_array_equal(
+        killed_at["loop_measured"], ref["cl_measured"].values[: killed_at["loop_measured"].size]
+    )
     with xr.open_dataset(out) as ds:
         assert np.abs(ds.cl.values - ref.cl.values).max() <= 1e-12
         np.testing.assert_array_equal(ds["cl_measured"].values, ref["cl_measured"].values)

@@ -12,6 +12,12 @@
                             cl_kernel, cd_kernel.
 Both checkpoint every run.checkpoint_minutes to OUT.ckpt.npz and resume from it when started
 again with the same case (matched by hash); the continuation is bitwise identical.
+
+Test hooks (environment variables read when a run starts, for the kill-and-resume tests only;
+see `_CheckpointClock`): FLEXWING_TEST_CHECKPOINT_EVERY_STEPS=N checkpoints after every N
+solver steps instead of by wall time, FLEXWING_TEST_STOP_AFTER_CHECKPOINT=k makes the process
+SIGKILL itself right after its k-th checkpoint is written (FLEXWING_TEST_STOP_SIGNAL=SIGSTOP
+stops it there instead, for a test that kills it and its parent itself).
 """
 
 from __future__ import annotations
@@ -19,6 +25,8 @@ from __future__ import annotations
 import hashlib
 import json
 import math
+import os
+import signal
 import sys
 import time as _time
 from pathlib import Path
@@ -94,6 +102,47 @@ class Progress:
             f"{rate:.3e} cell-steps/s  ETA {eta:7.0f} s  {extra}\n"
         )
         self.stream.flush()
+
+
+class _CheckpointClock:
+    """When a run loop writes its periodic checkpoint: every run.checkpoint_minutes of wall time.
+
+    TEST HOOKS, read from the environment when the run starts (for the kill-and-resume tests,
+    which need a kill point that does not depend on the machine's speed; not for production):
+
+    ``FLEXWING_TEST_CHECKPOINT_EVERY_STEPS=N``
+        checkpoint once N solver steps have passed since the run (or its resume) started or
+        since the last checkpoint, in place of the wall-clock rule. A forced run checks after
+        every step, so its checkpoints fall on the steps N, 2N, ... after the start; the base
+        flow checks at its residual checks (baseflow.check_every), the first one >= N steps on.
+    ``FLEXWING_TEST_STOP_AFTER_CHECKPOINT=k``
+        right after the k-th periodic checkpoint this process wrote is on disk, the process
+        sends itself ``FLEXWING_TEST_STOP_SIGNAL`` (default SIGKILL: a kill at a known step;
+        SIGSTOP: it halts there, for a test that then kills it and whatever started it).
+    """
+
+    def __init__(self, minutes: float, step: int):
+        env = os.environ
+        self.seconds = 60.0 * minutes
+        self.every_steps = int(env.get("FLEXWING_TEST_CHECKPOINT_EVERY_STEPS", "0") or 0)
+        self.stop_after = int(env.get("FLEXWING_TEST_STOP_AFTER_CHECKPOINT", "0") or 0)
+        self.stop_signal = getattr(signal, env.get("FLEXWING_TEST_STOP_SIGNAL", "SIGKILL"))
+        self.written_count = 0
+        self.last_step = step
+        self.last_wall = _time.perf_counter()
+
+    def due(self, step: int) -> bool:
+        if self.every_steps > 0:
+            return step - self.last_step >= self.every_steps
+        return _time.perf_counter() - self.last_wall > self.seconds
+
+    def written(self, step: int) -> None:
+        """Record a periodic checkpoint just written at solver step `step`."""
+        self.last_step = step
+        self.last_wall = _time.perf_counter()
+        self.written_count += 1
+        if self.stop_after and self.written_count == self.stop_after:
+            os.kill(os.getpid(), self.stop_signal)
 
 
 def _say(log, text: str) -> None:
@@ -225,7 +274,7 @@ def _converge(case: dict, out: Path, *, static: bool, log, checkpoint_path, init
         "steady" if static else "baseflow",
     )
     wall0 = _time.perf_counter()
-    last_ckpt = wall0
+    clock = _CheckpointClock(case["run"]["checkpoint_minutes"], solver.step_count)
     q_prev = solver.q.copy()
     t_prev = solver.t
     scale = np.array([1.0, 1.0, 1.0, solver.gas.p_inf])[:, None, None]
@@ -266,9 +315,9 @@ def _converge(case: dict, out: Path, *, static: bool, log, checkpoint_path, init
             hist["cl_cv"].append(float(np.mean([f[1] for f in solver.forces_cv()])))
         q_prev[:] = solver.q
         t_prev = solver.t
-        if _time.perf_counter() - last_ckpt > 60.0 * case["run"]["checkpoint_minutes"]:
+        if clock.due(solver.step_count):
             save_checkpoint(ckpt, **_bf_state(solver, key, hist, wall_before, wall0, start))
-            last_ckpt = _time.perf_counter()
+            clock.written(solver.step_count)
     prog(solver.step_count, solver.t, 0.0, f"converged, residual {residual:.2e}", force=True)
     wall = wall_before + _time.perf_counter() - wall0
     cd, cl = solver.forces()
@@ -506,7 +555,7 @@ def run_forced(case: dict, out, baseflow, *, log=None, checkpoint_path=None, con
         log, case["run"]["progress_seconds"], solver.grid.nx * solver.grid.ny, tm["t_end"], out.stem
     )
     wall0 = _time.perf_counter()
-    last_ckpt = wall0
+    clock = _CheckpointClock(case["run"]["checkpoint_minutes"], solver.step_count)
     fixed = tm["dt"]
     while k <= n_out:
         # record output k (the solver sits exactly on t_out[k])
@@ -539,7 +588,7 @@ def run_forced(case: dict, out, baseflow, *, log=None, checkpoint_path=None, con
             solver.t = float(t_next)  # remove round-off so outputs sit on the uniform grid
         dt_min, dt_max = min(dt_min, dt), max(dt_max, dt)
         prog(solver.step_count, solver.t, dt, f"cl {cl[k - 1]:+.5e}")
-        if _time.perf_counter() - last_ckpt > 60.0 * case["run"]["checkpoint_minutes"]:
+        if clock.due(solver.step_count):
             save_checkpoint(
                 ckpt, key=np.array(run_key), q=solver.q, t=np.array(solver.t),
                 step=np.array(solver.step_count), k=np.array(k), cl=cl, cd=cd, mb=mb,
@@ -547,7 +596,7 @@ def run_forced(case: dict, out, baseflow, *, log=None, checkpoint_path=None, con
                 wall=np.array(wall_before + _time.perf_counter() - wall0),
                 **solver.split_state(), **({} if loop is None else loop.state()),
             )  # fmt: skip
-            last_ckpt = _time.perf_counter()
+            clock.written(solver.step_count)
     wall = wall_before + _time.perf_counter() - wall0
     prog(solver.step_count, solver.t, dt_min, "done", force=True)
     inputs = {label: m(t_out) for label, m in maneuvers.items()}
