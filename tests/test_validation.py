@@ -8,6 +8,8 @@ phases and errors have known values.
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
+from typing import ClassVar
 
 import numpy as np
 import pytest
@@ -15,7 +17,7 @@ import xarray as xr
 from conftest import RAMP
 
 from flexwing import lti, rom, validation
-from flexwing.maneuvers import maneuver_from_dict
+from flexwing.maneuvers import Maneuver, maneuver_from_dict
 from flexwing.model import PulseModel
 
 
@@ -152,31 +154,86 @@ def test_lift_comparison_refuses_a_run_made_with_other_inputs():
         validation.lift_comparison(ds, model, {"mode2": spec})
 
 
+@dataclass(frozen=True)
+class BangBang(Maneuver):
+    """W_ddot piecewise constant, stepping by jumps[j] at switches[j] (right-continuous); W_dot,
+    W its exact integrals from rest (FIXTURE: an input whose responses have a closed form)."""
+
+    switches: tuple
+    jumps: tuple
+    kind: ClassVar[str] = "bang_bang (test fixture)"
+
+    def __call__(self, t):
+        t = np.asarray(t, float)
+        s = np.clip(t[None, :] - np.asarray(self.switches, float)[:, None], 0.0, None)
+        on = (t[None, :] >= np.asarray(self.switches, float)[:, None]).astype(float)
+        d = np.asarray(self.jumps, float)[:, None]
+        return (d * s**2 / 2).sum(0), (d * s).sum(0), (d * on).sum(0)
+
+    def dt_limit(self, t):
+        return np.inf
+
+    @property
+    def t_active(self):
+        return (min(self.switches), max(self.switches))
+
+
+def analytic_lift(model: PulseModel, man: BangBang, t) -> np.ndarray:
+    """Eq. 5's lift of a model with diagonal A under a bang-bang W_ddot, in closed form (not
+    simulated): x_i(t) = B_i sum_j jump_j (exp(a_i (t - s_j)) - 1) / a_i for t >= s_j."""
+    a = np.diag(model.A)
+    assert np.array_equal(model.A, np.diag(a))
+    W, Wd, Wdd = man(t)
+    x = np.zeros((a.size, t.size))
+    for sw, dj in zip(man.switches, man.jumps, strict=True):
+        s = np.clip(t - sw, 0.0, None)
+        x += model.B * dj * np.expm1(a[:, None] * s[None, :]) / a[:, None]
+    return (model.C @ x).ravel() + model.C_W * W + model.C_Wdot * Wd + model.C_Wddot * Wdd
+
+
 def test_combined_maneuver_superposition():
-    m1, m2 = fixture_model("mode1"), fixture_model("mode2", C_W=-1.0, pole=-1.5)
-    combined = rom.combine([m1, m2])
-    specs = {
-        "mode1": {
-            "kind": "ramp_hold",
-            "w_max": 0.01,
-            "a": 11.0,
-            "t1": 1,
-            "t2": 3,
-            "t3": 4,
-            "t4": 6,
-        },
-        "mode2": {
-            "kind": "ramp_hold",
-            "w_max": -0.005,
-            "a": 11.0,
-            "t1": 1,
-            "t2": 3,
-            "t3": 4,
-            "t4": 6,
-        },
-    }
-    ds = fixture_run(combined, specs, np.linspace(0, 10, 1001))
-    assert validation.lift_comparison(ds, combined, specs).attrs["error"] < 1e-12
+    """The superposed model of two inputs against the closed-form lift of the two known linear
+    systems under two simultaneous bang-bang inputs (ramp up, hold, ramp down of W), one with
+    two states and an added-mass feedthrough: equal to round-off; with one input's model wrong
+    (its pole 0.2 % off), far from it.
+
+    Bound: rom.simulate integrates exactly for W_dot linear between samples (lsim_foh), which
+    these inputs are; what is left is the round-off of its n-step recursion, at most about
+    n eps of the largest term of the lift; 10 n eps of the sum of the terms' largest values."""
+    m1 = fixture_model("mode1")
+    m2 = PulseModel(
+        A=np.diag([-1.5, -0.2]), B=[[1.0], [1.0]], C=[[-0.4, 0.1]], C_W=-1.0, C_Wdot=0.3,
+        C_Wddot=0.05, hsv=[1.0, 0.1], order=2, order_reason="fixture", diagnostics={},
+        input="mode2", mach=0.2, reynolds=100.0,
+    )  # fmt: skip
+    man = {
+        "mode1": BangBang((1.0, 2.0, 3.0, 4.0, 5.0, 5.5, 7.0, 7.5), (0.01, -0.01, -0.01, 0.01,
+                          -0.02, 0.02, 0.02, -0.02)),
+        "mode2": BangBang((1.5, 2.5, 4.5, 5.5), (-0.005, 0.005, 0.005, -0.005)),
+    }  # fmt: skip
+    t = np.linspace(0, 12, 1201)  # every switch on a sample
+    ref = analytic_lift(m1, man["mode1"], t) + analytic_lift(m2, man["mode2"], t)
+    labels = list(man)
+    arrays = {k: man[k](t) for k in labels}
+    ds = xr.Dataset(
+        {"cl": ("time", ref),
+         **{v: (("input", "time"), np.array([arrays[k][i] for k in labels]))
+            for i, v in enumerate(("W", "W_dot", "W_ddot"))}},
+        coords={"time": t, "input": labels},
+    )  # fmt: skip
+    assert abs(arrays["mode1"][0][-1]) < 1e-15 and arrays["mode2"][0][-1] == pytest.approx(-0.015)
+    eps = np.finfo(float).eps
+    terms = [np.abs(analytic_lift(m, man[m.input], t)).max() for m in (m1, m2)]
+    bound = 10 * t.size * eps * sum(terms)
+    comp = validation.lift_comparison(ds, rom.combine([m1, m2]), man)
+    assert np.abs(comp["cl_rom"].values - ref).max() <= bound
+    assert comp.attrs["error"] <= bound * math.sqrt(t.size) / np.linalg.norm(ref)
+    # each input's lift matters (the superposition is not one input's lift alone)
+    for m in (m1, m2):
+        assert np.abs(ref - analytic_lift(m, man[m.input], t)).max() > 1e6 * bound
+    wrong = PulseModel(**{**m2.__dict__, "A": np.diag([-1.503, -0.2])})
+    bad = validation.lift_comparison(ds, rom.combine([m1, wrong]), man)
+    assert np.abs(bad["cl_rom"].values - ref).max() > 1e3 * bound
 
 
 def test_grid_convergence_known_order():
