@@ -23,6 +23,22 @@ def _truth_zeros(truth):
     return np.roots(num)
 
 
+def _truth_dc_gain(truth):
+    """Steady C_L per unit W of an eq. 5 system W_ddot -> C_L (states ..., W, W_dot): with W and
+    W_dot as inputs of the other states, the DC gain C(-A)^-1 B + D of its W channel."""
+    n = truth.nstates - 2
+    A, C = np.asarray(truth.A), np.asarray(truth.C)
+    return float(control.dcgain(control.ss(A[:n, :n], A[:n, n : n + 1], C[:, :n], C[:, n:n + 1])))
+
+
+def _c_w_bound(m, grid):
+    """Relative error bound of an identified C_W (the settled final lift over W): the settling
+    left, estimated from above by the identification (settle_residual), plus the round-off of
+    the least-squares line through the n tail samples it is read from (n eps)."""
+    n_tail = np.count_nonzero(grid >= grid[-1] - m.diagnostics["tail_duration"])
+    return m.diagnostics["settle_residual"] + n_tail * np.finfo(float).eps
+
+
 def delay_truth(C_W=-10.0, tau=0.5, lag=0.2, lab="mode2"):
     """Even-mode-like: H_W = C_W Pade_3(e^{-tau s}) / (lag s + 1), no instantaneous lift."""
     num, den = control.pade(tau, 3)
@@ -52,7 +68,12 @@ def test_odd_mode_rhp_zero_and_inverse_response(pulse_grid, paper_pulse):
     z_true = z_true[z_true.real > 0]
     assert z_true.size == 1 and f["rhp_zero_values"].size == 1
     assert f["rhp_zero_values"][0].real == pytest.approx(z_true[0].real, rel=1e-4)
-    assert f["dc_gain"] == pytest.approx(m.C_W)
+    # the steady lift per unit W of the truth, C(-A)^-1 B + D of its W-driven part (not the
+    # identified C_W that dc_gain reports): equal to what the pulse's tail leaves unsettled, of
+    # which the identification's settle_residual is an upper estimate (slope x record length,
+    # 8.7 times the remaining change of the slowest truth pole over the 300 c/U record)
+    # plus the round-off of the tail's line fit
+    assert f["dc_gain"] == pytest.approx(_truth_dc_gain(truth), rel=_c_w_bound(m, pulse_grid), abs=0)
     assert f["hf_power"] == 1 and f["hf_coefficient"] == pytest.approx(-8 / (np.pi * MACH), 1e-4)
     # poles are ill-conditioned (0.3 % off) although the response matches to 1e-5
     np.testing.assert_allclose(
@@ -74,6 +95,8 @@ def test_even_mode_delay(pulse_grid, paper_pulse):
     m = _identify(truth, "mode2", grid, paper_pulse)
     f = control_facts(m)
     assert f["delay_like"] and abs(f["D_wdot"]) < 1e-3
+    assert _truth_dc_gain(truth) == pytest.approx(-10.0, rel=1e-12)  # Pade and lag: DC gain 1
+    assert f["dc_gain"] == pytest.approx(-10.0, rel=_c_w_bound(m, grid), abs=0)
     assert f["delay_allpass"] == pytest.approx(0.5, rel=0.02)  # the Pade delay tau
     assert f["delay_group"] == pytest.approx(0.5 + 0.2, rel=0.02)  # tau + lag
     assert f["rhp_zeros"]
