@@ -94,7 +94,8 @@ def test_reduction_table_measures_each_order_against_the_data(identified):
     assert full == pytest.approx(model.diagnostics["pulse_error"], rel=1e-6)
     # one state cannot carry both the piston relaxation and the circulatory lag of the truth
     assert table["pulse_error"].iloc[0] > 0.05
-    assert table["hsv_discarded_sum"].iloc[-1] == 0.0
+    # hsv_discarded_sum and the reduction error per order, the full one included, against
+    # independently computed norms: test_reduction_norms.py
     r = smallest_order(table, {"pulse_error_max": 0.05})
     assert table.loc[table["order"] == r, "pulse_error"].item() <= 0.05
     assert all(table.loc[table["order"] < r, "pulse_error"] > 0.05)
