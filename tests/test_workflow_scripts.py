@@ -400,17 +400,50 @@ def test_rigid_checks_script_tables_every_mach(tmp_path, theodorsen_models):
     assert set(table["mach"]) == {0.2} and table["pass"].all() and len(table) == 6
 
 
+def _plunge_lift_of_a_gust(plunge, gust, t):
+    """Eq. 5's lift of the plunge model driven by h_dot = -v_g(c/2, t) of a 1 - cos gust, C_W
+    dropped, in closed form (not simulated): on the gust, h_ddot = -(a w / 2) sin(w tau),
+    tau = t - t0, w = 2 pi / L; each mode lam of A answers e^(mu tau) with
+    (e^(mu tau) - e^(lam tau)) / (mu - lam), mu = +-i w, and decays freely after the gust."""
+    a, L = gust["amplitude"], gust["length"]
+    w, tau = 2 * np.pi / L, t - (0.5 - gust["x_start"])
+    on = (tau >= 0) & (tau <= L)
+    v = np.where(on, 0.5 * a * (1 - np.cos(w * tau)), 0.0)
+    v_dot = np.where(on, 0.5 * a * w * np.sin(w * tau), 0.0)
+    lam, V = np.linalg.eig(plunge.A)
+    b = np.linalg.solve(V, plunge.B[:, 0].astype(complex))
+    s = np.clip(tau, 0.0, L)[None, :]
+    z = sum(c * (np.exp(mu * s) - np.exp(lam[:, None] * s)) / (mu - lam[:, None])
+            for mu, c in ((1j * w, -a * w / 4j), (-1j * w, a * w / 4j)))  # fmt: skip
+    z = b[:, None] * z * np.exp(lam[:, None] * np.clip(tau - L, 0.0, None)[None, :])
+    rest = (plunge.C @ (V @ z).real).ravel() - plunge.C_Wdot * v
+    return rest, -plunge.C_Wddot * v_dot, a * w * w / 2  # the rest, the added mass, jump of v''
+
+
 def test_gust_plunge_script_compares_the_gust_with_the_plunge_model(tmp_path, theodorsen_models):
-    """A gust record that is the plunge model's own response to h_dot = -v_g at mid-chord:
-    the script's prediction matches it."""
+    """A gust record that is the plunge model's own response to h_dot = -v_g at mid-chord,
+    computed in closed form (_plunge_lift_of_a_gust), not by the function the script calls:
+    the script's prediction matches it to its discretisation error.
+
+    Bound: the prediction takes h_ddot by central differences, off by (w dt)^2 / 6 of the
+    added-mass lift where v_g is smooth and by dt |jump of v_g''| / 4 at (at most two samples
+    around) each of the gust's two ends, where v_g'' jumps by a w^2 / 2; its first-order hold of
+    h_dot is off by (w dt)^2 / 8 < (w dt)^2 / 6 of the rest."""
     from flexwing.dns.boundaries import Gust
-    from flexwing.validation import gust_plunge_equivalence
 
     gust = {"amplitude": 0.01, "length": 6.0, "x_start": -3.0}
     t = np.linspace(0.0, 15.0, 1501)
-    v = Gust(**gust).v(0.5, t)
     plunge = theodorsen_models["plunge"]
-    cl = gust_plunge_equivalence(t, np.ones_like(t), v, plunge)["cl_plunge"]
+    rest, added, jump = _plunge_lift_of_a_gust(plunge, gust, t)
+    cl = rest + added
+    dt, w = t[1] - t[0], 2 * np.pi / gust["length"]
+    kink = abs(plunge.C_Wddot) * dt * jump / 4  # at most 4 samples
+    smooth = (w * dt) ** 2 / 6
+    nrmse_bound = (2 * kink + smooth * (np.linalg.norm(added) + np.linalg.norm(rest))) / (
+        np.linalg.norm(cl)
+    )
+    peak_bound = (kink + smooth * (np.abs(added).max() + np.abs(rest).max())) / np.abs(cl).max()
+    assert nrmse_bound < 1e-3 and peak_bound < 1e-3
     xr.Dataset({"cl": ("time", cl)}, coords={"time": t}, attrs={"mach": 0.2}).to_netcdf(
         tmp_path / "gust.nc"
     )
@@ -420,4 +453,8 @@ def test_gust_plunge_script_compares_the_gust_with_the_plunge_model(tmp_path, th
                                     gust=str(tmp_path / "gust.nc"),
                                     plunge=str(tmp_path / "plunge.nc")))  # fmt: skip
     row = pd.read_csv(tmp_path / "gp.csv").iloc[0]
-    assert row["nrmse"] < 1e-9 and row["peak_ratio"] == pytest.approx(1.0)
+    assert row["nrmse"] <= nrmse_bound
+    assert row["peak_ratio"] == pytest.approx(1.0, abs=peak_bound)
+    assert row["t_peak_dns"] == pytest.approx(row["t_peak_plunge"], abs=dt)
+    # the record is the gust's: its velocity at mid-chord, as the script reads it
+    assert np.array_equal(Gust(**gust).v(0.5, t) > 0, (t > 3.5) & (t < 9.5))
