@@ -9,7 +9,7 @@ from flexwing.dns.gas import Gas, conserved_numpy
 from flexwing.dns.grid import plate_grid, uniform_grid
 from flexwing.dns.reference import rhs_numpy
 from flexwing.dns.solver import Solver
-from flexwing.dns.stencils import d1_index, d2_index
+from flexwing.dns.stencils import D1, D2, d1_index, d2_index
 
 
 @pytest.fixture(scope="module")
@@ -59,13 +59,41 @@ def test_first_derivative_is_fourth_order():
     assert np.all(orders > 3.8)
 
 
-def test_second_derivative_stretched_grid_exact_for_quartic():
+def test_interior_stencils_are_exact_for_quartics_in_index_space():
+    """The interior 4th-order stencils are exact for polynomials of degree 4 in the index
+    (the first derivative's error is f^(5)/30, the second's f^(6)/90). Bound: round-off only,
+    a 5-term sum of weights |w| times values <= max|f|: 5 eps sum|w| max|f|."""
+    eps = np.finfo(float).eps
+    xi = np.arange(64.0)
+    p = np.polynomial.Polynomial([0.3, -1.2, 0.05, 2e-3, -3e-5])
+    f = p(xi)
+    for d, w, exact in ((d1_index, D1, p.deriv(1)), (d2_index, D2, p.deriv(2))):
+        bound = 5 * eps * np.abs(w).sum() * np.abs(f).max()
+        assert np.abs(d(f)[2:-2] - exact(xi[2:-2])).max() <= bound
+    # a quintic is not: the stencils' truncation error -f^(5)/30 = -120 c5 / 30 of the first
+    q = p + np.polynomial.Polynomial([0, 0, 0, 0, 0, 1e-6])
+    assert d1_index(q(xi))[2:-2] - q.deriv()(xi[2:-2]) == pytest.approx(-4e-6, rel=1e-6)
+
+
+def test_stretched_grid_metrics_differentiate_linear_functions_exactly():
+    """On the stretched grid the chain rule with the grid's metrics (ix = 1 / x_xi,
+    sx = -x_xixi / x_xi^3, from the same stencils) gives f_x = b and f_xx = 0 for f = a + b x
+    at every node, ends included, whatever the stencils' truncation error on x(xi): with
+    d(f) = b d(x) + e, f_xx = e2 ix^2 + e1 sx. Bound: round-off only, the e of a stencil sum
+    (at most 5 terms, weights sum|w| <= 64/12) of values <= M = max|f| + |b| max|x|, that is
+    r = 5 eps sum|w| M, and 4 eps of the terms for the products."""
+    eps = np.finfo(float).eps
     g = plate_grid(extent=10.0, nx=64, ny=64, dx_min=0.05)
-    f = g.x**3
+    a, b = 0.7, -2.3
+    f = a + b * g.x
+    fx = d1_index(f) * g.ix
     fxx = d2_index(f) * g.ix**2 + d1_index(f) * g.sx
-    # interior: the 4th-order stencils are exact on cubics in index space only, so compare to
-    # the analytic value with a tolerance set by the grid's smoothness
-    assert np.allclose(fxx[2:-2], 6 * g.x[2:-2], rtol=0.05, atol=0.05)
+    M = np.abs(f).max() + abs(b) * np.abs(g.x).max()
+    r1, r2 = (5 * eps * np.abs(w).sum() * M for w in (D1, D2))
+    term = np.abs(b * d2_index(g.x) * g.ix**2).max()
+    assert np.abs(fx - b).max() <= r1 * g.ix.max() + 4 * eps * abs(b)
+    assert np.abs(fxx).max() <= r2 * (g.ix**2).max() + r1 * np.abs(g.sx).max() + 4 * eps * term
+    assert term > 1.0  # the grid is stretched: the two terms of f_xx cancel, neither is zero
 
 
 def test_filter_damps_nyquist_and_keeps_polynomials():
