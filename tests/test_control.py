@@ -28,7 +28,7 @@ def _truth_dc_gain(truth):
     W_dot as inputs of the other states, the DC gain C(-A)^-1 B + D of its W channel."""
     n = truth.nstates - 2
     A, C = np.asarray(truth.A), np.asarray(truth.C)
-    return float(control.dcgain(control.ss(A[:n, :n], A[:n, n : n + 1], C[:, :n], C[:, n:n + 1])))
+    return float(control.dcgain(control.ss(A[:n, :n], A[:n, n : n + 1], C[:, :n], C[:, n : n + 1])))
 
 
 def _c_w_bound(m, grid):
@@ -73,7 +73,8 @@ def test_odd_mode_rhp_zero_and_inverse_response(pulse_grid, paper_pulse):
     # which the identification's settle_residual is an upper estimate (slope x record length,
     # 8.7 times the remaining change of the slowest truth pole over the 300 c/U record)
     # plus the round-off of the tail's line fit
-    assert f["dc_gain"] == pytest.approx(_truth_dc_gain(truth), rel=_c_w_bound(m, pulse_grid), abs=0)
+    dc_truth = _truth_dc_gain(truth)
+    assert f["dc_gain"] == pytest.approx(dc_truth, rel=_c_w_bound(m, pulse_grid), abs=0)
     assert f["hf_power"] == 1 and f["hf_coefficient"] == pytest.approx(-8 / (np.pi * MACH), 1e-4)
     # poles are ill-conditioned (0.3 % off) although the response matches to 1e-5
     np.testing.assert_allclose(

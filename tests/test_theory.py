@@ -75,8 +75,9 @@ def test_theodorsen_lift_is_the_classical_lift(pitch_axis):
 
 def test_theodorsen_lift_limits_and_a_tabulated_value():
     """Quasi-steady limit: pitch lift 2 pi alpha, plunge lift -2 pi h_dot (C -> 1); at high
-    frequency the added mass, plunge (pi/2) omega^2 (to O(1/omega) relative); at omega = 1 (k = 0.5) from the tabulated C = 0.5979 - 0.1507 i: plunge
-    C_L = pi/2 + 2 pi G - 2 pi F i (to the table's 5e-5 times 2 pi)."""
+    frequency the added mass, plunge (pi/2) omega^2 (to O(1/omega) relative); at omega = 1
+    (k = 0.5) from the tabulated C = 0.5979 - 0.1507 i: plunge C_L = pi/2 + 2 pi G - 2 pi F i
+    (to the table's 5e-5 in F and G, times 2 pi)"""
     # at omega = 1e-6 (k = 5e-7): C within 2e-5 of 1 (see above), the pitch rate terms 1e-6
     assert theodorsen_lift("pitch", [1e-6])[0] == pytest.approx(2 * np.pi, rel=2e-5)
     ratio = theodorsen_lift("plunge", [1e-6])[0] / (-2 * np.pi * 1e-6j)
