@@ -19,6 +19,16 @@ from flexwing.reduction import reduce_model, reduction_table
 LINF_TOL = 1e-10  # control.linfnorm's relative tolerance on the norm (its default)
 
 
+def hsv_roundoff(A, B, C) -> float:
+    """The worst-case round-off of a computed Hankel singular value: sqrt(eps ||Wc|| ||Wo||)
+    kappa(V), V the eigenvectors of A (see below)."""
+    Wc = sla.solve_continuous_lyapunov(A, -B @ B.T)
+    Wo = sla.solve_continuous_lyapunov(A.T, -C.T @ C)
+    kappa_v = np.linalg.cond(np.linalg.eig(A)[1])
+    gramians = np.linalg.norm(Wc, 2) * np.linalg.norm(Wo, 2)
+    return float(np.sqrt(np.finfo(float).eps * gramians) * kappa_v)
+
+
 def test_reduction_table_errors_against_independent_norms():
     """Each order's hsv_discarded_sum is the sum of python-control's Hankel singular values
     beyond it, and the H-infinity error of the reduced model lies between Glover's bounds,
@@ -37,9 +47,7 @@ def test_reduction_table_errors_against_independent_norms():
     G = control.ss(A, B, C, 0.0)
     hsv = np.sort(control.hsvd(G))[::-1]
     Wc = sla.solve_continuous_lyapunov(A, -B @ B.T)
-    Wo = sla.solve_continuous_lyapunov(A.T, -C.T @ C)
-    kappa_v = np.linalg.cond(np.linalg.eig(A)[1])
-    d = np.sqrt(eps * np.linalg.norm(Wc, 2) * np.linalg.norm(Wo, 2)) * kappa_v
+    d = hsv_roundoff(A, B, C)
     assert d < 0.1 * hsv[-1]  # the bounds below resolve the smallest HSV
     model = PulseModel(A=A, B=B, C=C, C_W=1.0, C_Wdot=0.5, C_Wddot=0.0, hsv=hsv, order=n,
                        order_reason="test", diagnostics={}, input="mode1", mach=0.2)  # fmt: skip
