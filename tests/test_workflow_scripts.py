@@ -24,6 +24,17 @@ ROOT = Path(__file__).resolve().parents[1]
 PULSE = {"kind": "linear_ramp", "w_max": 0.0017453, "a": 100.0, "t1": 0.01, "t2": 0.02}
 
 
+@pytest.fixture(autouse=True)
+def numba_threads_restored():
+    """The DNS rule script limits numba to the rule's threads (_common.set_threads), a setting
+    that outlives the test: put back the number of threads the session had."""
+    import numba
+
+    n = numba.get_num_threads()
+    yield
+    numba.set_num_threads(n)
+
+
 class Files(list):
     """snakemake.input/output: a list with named entries."""
 
