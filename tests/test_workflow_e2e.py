@@ -133,41 +133,58 @@ def test_rerun_has_nothing_to_do_and_an_edit_reruns_only_what_changed(campaign_d
 
 def test_interrupted_dns_job_resumes_with_rerun_incomplete(tmp_path):
     """Kill Snakemake and its DNS job with SIGKILL mid-run; `snakemake --unlock` then
-    `--rerun-incomplete` must finish the job from its checkpoint, not from the start."""
+    `--rerun-incomplete` must finish the job from its checkpoint, not from the start.
+
+    The kill point is deterministic: with the run loop's test hooks (flexwing.dns.run,
+    _CheckpointClock) the pulse job checkpoints at step 100 and stops itself (SIGSTOP) right
+    after, so it is mid-run, whatever the machine's speed, when the test kills the group."""
     import os
     import signal
     import time
 
+    from flexwing.dns.io import load_checkpoint
+
     target = "results/dns/M0.2/pulse/mode1.nc"
-    fast_ckpt = [
+    overrides = [
         "--config",
-        "solver={sponge_width: 2.5, checkpoint_minutes: 0.002}",
-        # a longer pulse run (seconds), so the kill lands mid-run
-        "pulse={a: 100.0, t1: 0.05, t2: 0.06, t_end: 40.0, dt_output: 0.01}",
+        "solver={sponge_width: 2.5}",
+        "pulse={a: 100.0, t1: 0.05, t2: 0.06, t_end: 2.0, dt_output: 0.01}",
     ]
-    cmd = [sys.executable, "-m", "snakemake", "--snakefile", str(ROOT / "Snakefile"),
-           "--directory", str(tmp_path), "--cores", "1", target, "--configfile", *CONFIGS,
-           *fast_ckpt]  # fmt: skip
-    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
-                            start_new_session=True)  # fmt: skip
+    smk = [sys.executable, "-m", "snakemake", "--snakefile", str(ROOT / "Snakefile"),
+           "--directory", str(tmp_path), "--cores", "1"]  # fmt: skip
+    config = ["--configfile", *CONFIGS, *overrides]
+    # the base flow first, without the hooks (they would stop its job too)
+    subprocess.run([*smk, "results/dns/M0.2/baseflow.nc", *config], capture_output=True,
+                   check=True, timeout=900)  # fmt: skip
+    hooks = {
+        "FLEXWING_TEST_CHECKPOINT_EVERY_STEPS": "100",
+        "FLEXWING_TEST_STOP_AFTER_CHECKPOINT": "1",
+        "FLEXWING_TEST_STOP_SIGNAL": "SIGSTOP",
+    }
+    proc = subprocess.Popen([*smk, target, *config], stdout=subprocess.DEVNULL,
+                            stderr=subprocess.DEVNULL, start_new_session=True,
+                            env=dict(os.environ, **hooks))  # fmt: skip
     ckpt = tmp_path / "results/checkpoints/M0.2/pulse/mode1.npz"
-    t0 = time.time()
-    while not ckpt.exists() and time.time() - t0 < 600 and proc.poll() is None:
-        time.sleep(0.02)
-    alive = proc.poll() is None
-    os.killpg(proc.pid, signal.SIGKILL)
-    proc.wait()
-    assert alive and ckpt.exists(), "the job ended before it could be interrupted"
+    try:
+        t0 = time.time()
+        while not ckpt.exists() and time.time() - t0 < 600 and proc.poll() is None:
+            time.sleep(0.02)
+        alive = proc.poll() is None
+    finally:
+        os.killpg(proc.pid, signal.SIGKILL)  # Snakemake and its (stopped) job
+        proc.wait()
+    assert alive and ckpt.exists(), "the job ended before its first checkpoint"
     assert not (tmp_path / target).exists()
+    assert int(load_checkpoint(ckpt)["step"]) == 100  # where the hook stopped it
     # a SIGKILL leaves Snakemake's lock behind (a Ctrl-C does not): unlock, then resume
-    base_cmd = cmd[: -len(fast_ckpt)]
-    subprocess.run([*base_cmd, "--unlock", *fast_ckpt], capture_output=True, check=True)
+    subprocess.run([*smk, "--unlock", *config], capture_output=True, check=True)
     done = subprocess.run(
-        [*base_cmd, "--rerun-incomplete", *fast_ckpt], capture_output=True, text=True, timeout=900
-    )
+        [*smk, target, "--rerun-incomplete", *config], capture_output=True, text=True,
+        timeout=900,
+    )  # fmt: skip
     assert done.returncode == 0, done.stderr[-3000:]
     log = (tmp_path / "results/logs/dns/M0.2/pulse/mode1.log").read_text()
-    assert "resumed from checkpoint" in log
+    assert "resumed from checkpoint" in log and "at step 100," in log
     with xr.open_dataset(tmp_path / target) as ds:
         assert np.all(np.isfinite(ds.cl.values))
 
