@@ -193,13 +193,14 @@ def analytic_lift(model: PulseModel, man: BangBang, t) -> np.ndarray:
 
 def test_combined_maneuver_superposition():
     """The superposed model of two inputs against the closed-form lift of the two known linear
-    systems under two simultaneous bang-bang inputs (ramp up, hold, ramp down of W), one with
-    two states and an added-mass feedthrough: equal to round-off; with one input's model wrong
-    (its pole 0.2 % off), far from it.
+    systems under two simultaneous bang-bang inputs (mode 1: W up, held and back down; mode 2:
+    up and held), one with two states and an added-mass feedthrough: equal to round-off; with
+    one input's model wrong (its pole 0.2 % off), far from it.
 
     Bound: rom.simulate integrates exactly for W_dot linear between samples (lsim_foh), which
-    these inputs are; what is left is the round-off of its n-step recursion, at most about
-    n eps of the largest term of the lift; 10 n eps of the sum of the terms' largest values."""
+    these inputs are; what is left is the round-off of its n-step recursion of decaying modes,
+    which grows at most linearly: n eps of each input's largest lift, times 10 for the few
+    operations of a step."""
     m1 = fixture_model("mode1")
     m2 = PulseModel(
         A=np.diag([-1.5, -0.2]), B=[[1.0], [1.0]], C=[[-0.4, 0.1]], C_W=-1.0, C_Wdot=0.3,
@@ -221,7 +222,6 @@ def test_combined_maneuver_superposition():
             for i, v in enumerate(("W", "W_dot", "W_ddot"))}},
         coords={"time": t, "input": labels},
     )  # fmt: skip
-    assert abs(arrays["mode1"][0][-1]) < 1e-15 and arrays["mode2"][0][-1] == pytest.approx(-0.015)
     eps = np.finfo(float).eps
     terms = [np.abs(analytic_lift(m, man[m.input], t)).max() for m in (m1, m2)]
     bound = 10 * t.size * eps * sum(terms)
