@@ -85,7 +85,6 @@ def test_mach_sweep_script_tables_the_sweep_and_its_checks(tmp_path):
     -8 / (pi M) W_dot_max, and every check passes; the same with a lift as M^-1.5 fails the
     piston exponent."""
     spec = {"kind": "linear_ramp", "w_max": 0.0017453, "a": 100.0, "t1": 0.05, "t2": 0.06}
-    w_dot_max = float(np.max(LinearRamp(0.0017453, 100.0, 0.05, 0.06)(np.linspace(0, 1, 1001))[1]))
     for power, expect_pass in ((1.0, True), (1.5, False)):
         comps, _ = _mach_fixture(power)
         pulses, models = [], []
@@ -104,11 +103,13 @@ def test_mach_sweep_script_tables_the_sweep_and_its_checks(tmp_path):
             (k, M) for k in ("mode1", "mode2") for M in (0.1, 0.2, 0.3)
         ]
         mode1 = table[table["input"] == "mode1"]
-        # piston theory at the sample of peak W_dot (the sampled peak: within 1e-3 of its max)
-        expect = -8 / (math.pi * mode1["mach"].values) * w_dot_max
-        assert mode1["piston_peak"].values == pytest.approx(expect, rel=1e-3)
+        # piston theory at the run's sample of peak W_dot, to the round-off of the products
+        w_dot = LinearRamp(0.0017453, 100.0, 0.05, 0.06)(comps[0]["time"].values)[1]
+        expect = -8 / (math.pi * mode1["mach"].values) * np.abs(w_dot).max()
+        assert mode1["piston_peak"].values == pytest.approx(expect, rel=4 * EPS)
         assert (table[table["input"] == "mode2"]["piston_peak"] == 0.0).all()
-        assert table["C_W"].values == pytest.approx(2 / np.sqrt(1 - table["mach"] ** 2), rel=1e-15)
+        cw = 2 / np.sqrt(1 - table["mach"] ** 2)  # the models' C_W, to the rounding of M^2
+        assert table["C_W"].values == pytest.approx(cw, rel=4 * EPS)
         exponent = checks.set_index(["check", "input"]).loc[("piston_exponent", "mode1")]
         assert bool(exponent["pass"]) == expect_pass
         if expect_pass:
