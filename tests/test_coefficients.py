@@ -44,7 +44,9 @@ def test_analyze_pulse_of_a_resolved_pulse():
     W, Wd, _ = RAMP(T)
     info = analyze_pulse(T, W, Wd)
     assert info.area == W[-1] - W[0] and info.W_end == W[-1]
-    assert info.area == pytest.approx(RAMP.w_max, rel=1e-12)  # G(inf) = w_max; e^(-2 a 9.9) left
+    # G(inf) = w_max, e^(-2 a 9.9) left; the log-cosh difference at t = 10 cancels terms of
+    # a t = 2000 down to a (t2 - t1) = 4: 500 eps each, two of them
+    assert info.area == pytest.approx(RAMP.w_max, rel=1000 * EPS)
     assert info.centroid == pytest.approx(0.11, rel=0, abs=T.size * EPS * T[info.i_end])
     assert info.peak == Wd.max() and info.t_start < 0.1 < 0.12 < info.t_end
     half = 0.5 * RAMP(np.array([0.11]))[1][0]
@@ -52,7 +54,8 @@ def test_analyze_pulse_of_a_resolved_pulse():
     fwhm = brentq(f, 0.11, 0.2, xtol=1e-14) - brentq(f, 0.0, 0.11, xtol=1e-14)
     assert fwhm - 2 * 5e-4 <= info.width <= fwhm
     assert info.n_half == int(round(info.width / 5e-4)) + 1
-    assert abs(info.start_ratio) < 1e-30  # W_dot(0) ~ exp(-2 a t1) of the peak
+    # W_dot(0) / peak = (tanh(-a t1) - tanh(-a t2)) / (2 tanh(a (t2 - t1) / 2)) ~ 1.04 e^(-40)
+    assert abs(info.start_ratio) <= 2 * np.exp(-2 * RAMP.a * RAMP.t1)
 
 
 def test_analyze_pulse_refuses_what_is_not_a_short_resolved_pulse_from_rest():

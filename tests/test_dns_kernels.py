@@ -72,7 +72,8 @@ def test_interior_stencils_are_exact_for_quartics_in_index_space():
         assert np.abs(d(f)[2:-2] - exact(xi[2:-2])).max() <= bound
     # a quintic is not: the stencils' truncation error -f^(5)/30 = -120 c5 / 30 of the first
     q = p + np.polynomial.Polynomial([0, 0, 0, 0, 0, 1e-6])
-    assert d1_index(q(xi))[2:-2] - q.deriv()(xi[2:-2]) == pytest.approx(-4e-6, rel=1e-6)
+    bound = 5 * eps * np.abs(D1).sum() * np.abs(q(xi)).max()
+    assert d1_index(q(xi))[2:-2] - q.deriv()(xi[2:-2]) == pytest.approx(-4e-6, rel=0, abs=bound)
 
 
 def test_stretched_grid_metrics_differentiate_linear_functions_exactly():
