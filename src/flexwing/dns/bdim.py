@@ -40,6 +40,7 @@ from numba import njit, prange
 from ..labels import RIGID_INPUTS, mode_number
 
 PLATE, CYLINDER = 0.0, 1.0
+FRAMES = ("lab", "translating")  # the frame the plate's geometry is placed in (`PlateBody`)
 
 
 def mu0_kernel(d: np.ndarray, eps: float) -> np.ndarray:
@@ -92,14 +93,35 @@ class PlateBody:
     """Thin plate of chord c with sharp edges, deflected by sine modes, pitched and plunged.
 
     inputs: label -> maneuver (callable t -> (W, W_dot, W_ddot)); labels modeK, pitch, plunge.
+
+    frame "translating": the computation runs in a frame that translates with the chord-mean
+    vertical displacement H(t) of the mean line (`frame_motion`: the plunge, the modes' means
+    and the pitch's), so that the geometry placed on the grid is the plate less that
+    translation and a held translation changes nothing on the grid; the solver adds the
+    frame's far-field velocity -H' and its inertial force -rho H'' (`Solver`). "lab": the
+    geometry moves on the grid as it moves in the lab.
     """
 
     def __init__(
-        self, *, thickness: float, eps: float, inputs=None, pitch_axis=0.25, chord=1.0, order=1
+        self,
+        *,
+        thickness: float,
+        eps: float,
+        inputs=None,
+        pitch_axis=0.25,
+        chord=1.0,
+        order=1,
+        quadrature=1,
+        frame="lab",
     ):
+        if frame not in FRAMES:
+            raise ValueError(f"body frame must be one of {FRAMES}, not {frame!r}")
+        self.frame = frame
         self.thickness = float(thickness)
         self.eps = float(eps)
         self.order = _check_order(order)
+        self.quadrature = int(quadrature)
+        self.cell_rule = cell_quadrature(self.quadrature)
         self.h_eff = max(0.5 * self.thickness, self.eps)
         self.inputs = dict(inputs or {})
         self.pitch_axis = float(pitch_axis)
@@ -118,6 +140,41 @@ class PlateBody:
             w, wd, wdd = man(float(t))
             vals[label] = (float(w), float(wd), float(wdd))
         return Kinematics(vals)
+
+    def frame_motion(self, kin: Kinematics) -> tuple[float, float, float]:
+        """(H, H', H''): the chord-mean over s in [0, c] of the mean line's vertical position,
+        h - (c/2 - x_p) sin(alpha) + cos(alpha) sum_k m_k W_k with m_k the mean of
+        sin(k pi s / c) (2/(k pi) for odd k, 0 for even), and its time derivatives; zero in
+        the lab frame."""
+        if self.frame == "lab":
+            return 0.0, 0.0, 0.0
+        a, ad, add = kin.get("pitch")
+        h, hd, hdd = kin.get("plunge")
+        m = md = mdd = 0.0
+        for label, k in self.modes:
+            w, wd, wdd = kin.get(label)
+            mk = (1.0 - math.cos(k * math.pi)) / (k * math.pi)
+            m, md, mdd = m + mk * w, md + mk * wd, mdd + mk * wdd
+        lever = -(0.5 * self.chord - self.pitch_axis)
+        ca, sa = math.cos(a), math.sin(a)
+        H = h + lever * sa + m * ca
+        Hd = hd + lever * ca * ad + md * ca - m * sa * ad
+        Hdd = (
+            hdd
+            + lever * (ca * add - sa * ad * ad)
+            + mdd * ca
+            - 2.0 * md * sa * ad
+            - m * (ca * ad * ad + sa * add)
+        )
+        return H, Hd, Hdd
+
+    def _plunge(self, kin: Kinematics) -> tuple[float, float]:
+        """The plunge and its rate of the geometry on the grid: the lab's less the frame's."""
+        h, h_dot, _ = kin.get("plunge")
+        if self.frame == "lab":
+            return h, h_dot
+        H, Hd, _ = self.frame_motion(kin)
+        return h - H, h_dot - Hd
 
     def _mean_line(self, s, kin: Kinematics):
         """n_c(s), its time derivative and slope dn_c/ds in body coordinates."""
@@ -138,7 +195,7 @@ class PlateBody:
     def params(self, kin: Kinematics) -> np.ndarray:
         """Packed geometry for the numba kernels (see `body_point`)."""
         alpha, alpha_dot, _ = kin.get("pitch")
-        h, h_dot, _ = kin.get("plunge")
+        h, h_dot = self._plunge(kin)
         p = [
             PLATE,
             self.h_eff,
@@ -156,10 +213,11 @@ class PlateBody:
         return np.array(p)
 
     def sample(self, X, Y, t: float, kin: Kinematics | None = None):
-        """Signed distance d and body velocity (u_b, v_b) at points (X, Y)."""
+        """Signed distance d and body velocity (u_b, v_b) at points (X, Y) (in the body's
+        frame: the translating frame's velocity is not in v_b)."""
         kin = kin or self.kinematics(t)
         alpha, alpha_dot, _ = kin.get("pitch")
-        h, h_dot, _ = kin.get("plunge")
+        h, h_dot = self._plunge(kin)
         xp = self.pitch_axis
         ca, sa = np.cos(alpha), np.sin(alpha)
         dx, dyy = X - xp, Y - h
@@ -179,10 +237,12 @@ class CylinderBody:
     """Fixed circular cylinder: the BDIM's validation body (Re = 100 shedding against the
     literature's Strouhal number, drag and lift amplitude, tests/test_dns_physics.py)."""
 
-    def __init__(self, *, radius: float, eps: float, centre=(0.0, 0.0), order=1):
+    def __init__(self, *, radius: float, eps: float, centre=(0.0, 0.0), order=1, quadrature=1):
         self.radius = float(radius)
         self.eps = float(eps)
         self.order = _check_order(order)
+        self.quadrature = int(quadrature)
+        self.cell_rule = cell_quadrature(self.quadrature)
         self.centre = tuple(float(c) for c in centre)
         self.inputs = {}
 
@@ -306,26 +366,73 @@ def normal_derivatives(x, y, geo, delta):
 W_FLUID, W_MU0, W_MU1, W_NX, W_NY, W_UB, W_VB, W_DUB, W_DVB = range(9)
 
 
+def cell_quadrature(n: int) -> tuple[np.ndarray, np.ndarray]:
+    """Gauss-Legendre points on [-1/2, 1/2] and weights summing to 1 for the cell-averaged
+    kernel (`blend_weights`); n = 1 is the node itself (the sampled kernel)."""
+    if n < 1:
+        raise ValueError(f"kernel quadrature needs at least one point, not {n!r}")
+    s, w = np.polynomial.legendre.leggauss(int(n))
+    return 0.5 * s, 0.5 * w
+
+
+@njit(cache=True)
+def _cell_moments(x, y, i, j, geo, eps, order, qs, qw):
+    """(mu0, mu1, fluid) of node (i, j): the kernel's moments averaged over the node's dual
+    cell [x_(i-1/2), x_(i+1/2)] x [y_(j-1/2), y_(j+1/2)] by the tensor Gauss rule (qs, qw), or
+    sampled at the node for a one-point rule; fluid is True where every point has d >= eps."""
+    if qs.size == 1:
+        d, _, _ = body_point(x[i], y[j], geo)
+        if d >= eps:
+            return 1.0, 0.0, True
+        return _mu0(d, eps), (_mu1(d, eps) if order == 1 else 0.0), False
+    xm, xp = 0.5 * (x[i - 1] + x[i]), 0.5 * (x[i] + x[i + 1])
+    ym, yp = 0.5 * (y[j - 1] + y[j]), 0.5 * (y[j] + y[j + 1])
+    m0 = 0.0
+    m1 = 0.0
+    fluid = True
+    for a in range(qs.size):
+        xa = 0.5 * (xm + xp) + qs[a] * (xp - xm)
+        for b in range(qs.size):
+            d, _, _ = body_point(xa, 0.5 * (ym + yp) + qs[b] * (yp - ym), geo)
+            wab = qw[a] * qw[b]
+            if d >= eps:
+                m0 += wab
+                continue
+            fluid = False
+            m0 += wab * _mu0(d, eps)
+            if order == 1:
+                m1 += wab * _mu1(d, eps)
+    return m0, m1, fluid
+
+
 @njit(cache=True, parallel=True)
-def blend_weights(x, y, i0, i1, j0, j1, geo, eps, order):
+def blend_weights(x, y, i0, i1, j0, j1, geo, eps, order, qs, qw):
     """The blend's geometry on the index box, once per body time (the RK4 stages share two):
-    (9, i1 - i0, j1 - j0), channels W_*.  W_FLUID is 1 where d >= eps (the blend skips the node);
-    the first-order channels are filled for order 1 only."""
+    (9, i1 - i0, j1 - j0), channels W_*.  W_FLUID is 1 where the kernel is 1 on the whole cell
+    (the blend skips the node); the first-order channels are filled for order 1 only.
+
+    (qs, qw) is the cell rule (`cell_quadrature`): with one point mu0 and mu1 are sampled at the
+    node; with more, they are the kernel's averages over the node's dual cell.  A sampled kernel
+    of a body that sits between nodes is not invariant under a sub-cell translation (its
+    discrete moments change with the offset); the cell average is, to the rule's accuracy, on a
+    uniform grid: the sum of the averages over the cells is the kernel's integral, whatever the
+    offset (docs/dns.md, "Sub-cell consistency")."""
     w = np.zeros((9, i1 - i0, j1 - j0))
     delta = 1e-3 * eps  # central differences for the normal: O(delta^2) error
     for i in prange(i0, i1):
         for j in range(j0, j1):
             a, b = i - i0, j - j0
-            d, ub, vb = body_point(x[i], y[j], geo)
-            if d >= eps:
+            m0, m1, fluid = _cell_moments(x, y, i, j, geo, eps, order, qs, qw)
+            if fluid:
                 w[W_FLUID, a, b] = 1.0
                 continue
-            w[W_MU0, a, b] = _mu0(d, eps)
+            d, ub, vb = body_point(x[i], y[j], geo)
+            w[W_MU0, a, b] = m0
             w[W_UB, a, b] = ub
             w[W_VB, a, b] = vb
-            if order == 1 and d > -eps:
+            if order == 1 and m1 != 0.0:
                 nx, ny, dub, dvb = normal_derivatives(x[i], y[j], geo, delta)
-                w[W_MU1, a, b] = _mu1(d, eps)
+                w[W_MU1, a, b] = m1
                 w[W_NX, a, b] = nx
                 w[W_NY, a, b] = ny
                 w[W_DUB, a, b] = dub

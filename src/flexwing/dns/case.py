@@ -78,6 +78,24 @@ BODY_SCHEMA = {
             "description": "BDIM order: 0 blends u <- mu0 u + (1 - mu0) u_b; 1 adds the "
             "first-moment term mu1 d(u - u_b)/dn of Weymouth & Yue (2011)",
         },
+        "kernel_quadrature": {
+            "type": "integer",
+            "minimum": 1,
+            "maximum": 8,
+            "default": 1,
+            "description": "Gauss points per cell direction for the BDIM kernel's moments: 1 "
+            "samples mu0 and mu1 at the nodes; more average them over each node's cell, which "
+            "makes the body's weights consistent under sub-cell motion (docs/dns.md)",
+        },
+        "frame": {
+            "type": "string",
+            "enum": ["lab", "translating"],
+            "default": "lab",
+            "description": "where the plate's geometry is placed: lab moves it on the grid; "
+            "translating runs in the frame of the mean line's chord-mean displacement, so that "
+            "a rigid translation (plunge, the modes' means) never moves the body across the "
+            "grid (docs/dns.md, sub-cell consistency)",
+        },
         "pitch_axis": {
             "type": "number",
             "minimum": -1.0,
@@ -279,6 +297,9 @@ def validate_case(case: dict) -> dict:
             maneuver_from_dict(data["feedback"]["reference"])
         except (ValueError, TypeError, KeyError) as exc:
             raise CaseError(f"case key 'feedback.reference': {exc}") from None
+    for key, default in (("kernel_quadrature", 1), ("frame", "lab")):  # keys unchanged
+        if data["body"].get(key) == default:
+            del data["body"][key]
     g = data["grid"]
     if g.get("align_edges") is False:
         del g["align_edges"]

@@ -165,6 +165,18 @@ def control_volume_forces(x, y, rho, u, v, p, mu: float, p_inf: float, box):
     return 2.0 * float(fx), 2.0 * float(fy)
 
 
+def control_volume_mass_flux(x, y, rho, u, v, box) -> float:
+    """The mass flux out of the rectangle `box` through its faces, the integral of rho u . n
+    (trapezoidal, on the grid lines of `control_volume_forces`)."""
+    x0, x1, y0, y1 = box
+    i0, i1 = _face_index(x, x0), _face_index(x, x1)
+    j0, j1 = _face_index(y, y0), _face_index(y, y1)
+    jj, ii = slice(j0, j1 + 1), slice(i0, i1 + 1)
+    out = np.trapezoid((rho * u)[i1, jj] - (rho * u)[i0, jj], y[jj])
+    out += np.trapezoid((rho * v)[ii, j1] - (rho * v)[ii, j0], x[ii])
+    return float(out)
+
+
 def control_volume_momentum(x, y, rho, u, v, weight, box):
     """(P_x, P_y): the fluid momentum int w rho u dA over the nodes of the rectangle `box`
     (trapezoidal weights on the same grid lines as `control_volume_forces`).

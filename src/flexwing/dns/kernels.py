@@ -214,6 +214,25 @@ def sponge_source(out, acc, sigx, sigy, src, c_stage, c_acc, mode):
 
 
 @njit(parallel=True, **_OPTS)
+def frame_source(out, acc, q_in, accel, c_stage, c_acc, mode):
+    """Add the inertial force of a frame accelerating upward at `accel`, -rho accel in the y
+    momentum and its work -rho v accel in the energy (rho, rho v of the stage's input q_in), to
+    a stage written by rhs_stage in the same `mode` (as `sponge_source`), at nodes 2..n-3."""
+    nx, ny = out.shape[1], out.shape[2]
+    for i in prange(2, nx - 2):
+        for j in range(2, ny - 2):
+            for m in range(2, 4):
+                s = -accel * q_in[0 if m == 2 else 2, i, j]  # rho, then rho v
+                if mode == RHS_ONLY:
+                    out[m, i, j] += s
+                elif mode == RK_LAST:
+                    out[m, i, j] += c_acc * s
+                else:
+                    out[m, i, j] += c_stage * s
+                    acc[m, i, j] += c_acc * s
+
+
+@njit(parallel=True, **_OPTS)
 def take_substep(q, new, d_a, first):
     """The end of a viscous sub-step of the rebalanced split: d_a = new - q (the step's first
     sub-step) or d_a += new - q, then q = new (one pass; no zeroing pass at the step's start)."""

@@ -62,6 +62,8 @@ def _baseflow_key(case: dict) -> str:
     sub["body"] = {"thickness": b["thickness"], "kernel_width": b["kernel_width"]}
     if b["bdim_order"] != 0:  # keys of order-0 base flows unchanged
         sub["body"]["bdim_order"] = b["bdim_order"]
+    if "kernel_quadrature" in b:  # absent for the sampled kernel: keys unchanged
+        sub["body"]["kernel_quadrature"] = b["kernel_quadrature"]
     sub.update(_march(case))
     return case_hash(sub)
 
@@ -177,6 +179,8 @@ def _common_attrs(case: dict, solver) -> dict:
         filter_time=solver.filter_time,
         case_yaml=case_yaml(case),
         bdim_order=b["bdim_order"],
+        kernel_quadrature=solver.body.quadrature,
+        body_frame=solver.body.frame,
         scheme=(
             "4th-order central FD, RK4, 6th-order filter, "
             f"{('zeroth', 'first')[b['bdim_order']]}-order BDIM, cubic sponge"

@@ -43,6 +43,7 @@ from .forces import (
     CV_BOXES,
     body_forces,
     control_volume_forces,
+    control_volume_mass_flux,
     control_volume_momentum,
     force_box,
 )
@@ -140,6 +141,9 @@ class Solver:
         self.sigx, self.sigy = sponge_field(grid, sponge_width, sponge_strength)
         self.q_inf = gas.free_stream()
         self.gust = gust  # the sponge's target carries it (`boundaries.Gust`); None: still air
+        # the plate's translating frame (`bdim.PlateBody.frame`): the far field moves at -H'
+        # and the fluid feels the inertial force -rho H''
+        self.moving_frame = getattr(body, "frame", "lab") == "translating"
         shape = (4, grid.nx, grid.ny)
         if q is None:
             q = np.empty(shape)
@@ -215,7 +219,7 @@ class Solver:
             return hit  # weights, bit for bit
         # the blend changes only the nodes with d < eps: a box of 1.5 half-widths holds them
         box = box_indices(g.x, g.y, geo, 1.5 * body.eps)
-        entry = box, blend_weights(g.x, g.y, *box, geo, body.eps, body.order)
+        entry = box, blend_weights(g.x, g.y, *box, geo, body.eps, body.order, *body.cell_rule)
         if len(self._geo_cache) >= 2:  # the two body times of a step
             self._geo_cache.pop(next(iter(self._geo_cache)))
         self._geo_cache[key] = entry
@@ -368,9 +372,37 @@ class Solver:
             q_in, self._prim, self._dy, out, self.q, self._acc, g.ix, g.iy, g.sx, g.sy,
             self.sigx, self.sigy, self.q_inf, mu, kappa, dt_stage, dt_acc, mode, tau, balance,
         )  # fmt: skip
-        if self.gust is not None:
-            src = self.gust.target_change(g.x, t_stage, float(self.q_inf[0]))
+        src = self._target_change(t_stage)
+        if src is not None and src.any():
             K.sponge_source(out, self._acc, self.sigx, self.sigy, src, dt_stage, dt_acc, mode)
+        if self.moving_frame:
+            accel = self.frame_motion(t_stage)[2]
+            if accel != 0.0:
+                K.frame_source(out, self._acc, q_in, accel, dt_stage, dt_acc, mode)
+
+    def frame_motion(self, t: float) -> tuple[float, float, float]:
+        """(H, H', H'') of the body's translating frame at time t (zero in the lab frame)."""
+        if not self.moving_frame:
+            return 0.0, 0.0, 0.0
+        return self.body.frame_motion(self.body.kinematics(t))
+
+    def _far_field_v(self, t: float):
+        """The far field's transverse velocity at time t on the x nodes: the gust's, less the
+        translating frame's velocity; None for still air in the lab frame."""
+        v = None if self.gust is None else self.gust.v(self.grid.x, t)
+        if self.moving_frame:
+            hd = self.frame_motion(t)[1]
+            v = (np.zeros_like(self.grid.x) if v is None else v) - hd
+        return v
+
+    def _target_change(self, t: float):
+        """(2, nx): the sponge target's change in y momentum and energy at time t (the far
+        field's transverse velocity v: rho v and rho v^2 / 2), or None."""
+        v = self._far_field_v(t)
+        if v is None:
+            return None
+        rho = float(self.q_inf[0])
+        return np.stack([rho * v, 0.5 * rho * v * v])
 
     def step(self, dt: float, tau: np.ndarray | None = None) -> None:
         """Advance by dt (classic RK4, BDIM blend after each stage, filter, blend; with RKL2 the
@@ -415,21 +447,23 @@ class Solver:
             # meets the blended state, which the balance holds in place; not the RK4 stage)
             self._rkl2(0.5 * dt, s, bal, first_half=False)
             K.rebalance(bal[0], q, self._start, bal[1], dt)
-        if self.gust is not None:
+        if self.gust is not None or self.moving_frame:
             self._gust_edges(t + dt)
         self.t = t + dt
         self.step_count += 1
 
     def superpose_gust(self) -> None:
-        """Add the gust of the time self.t to the state: v += v_g(x, t) at unchanged density
-        and pressure (a v that depends on x alone is an exact inviscid solution), and hold
-        the edge layers at it. A run's start: the sponge's target already carries the part of
-        the gust inside the domain, so the state must too, and a front that starts in the
-        interior (close upstream of the plate, a shorter run) is then no impulse."""
-        if self.gust is None:
+        """Add the gust of the time self.t, less the translating frame's velocity, to the
+        state: v += v_g(x, t) - H'(t) at unchanged density and pressure (a v that depends on x
+        alone is an exact inviscid solution), and hold the edge layers at it. A run's start:
+        the sponge's target already carries the part of the gust inside the domain, so the
+        state must too, and a front that starts in the interior (close upstream of the plate,
+        a shorter run) is then no impulse."""
+        v = self._far_field_v(self.t)
+        if v is None:
             return
         q = self.q
-        vg = self.gust.v(self.grid.x, self.t)[:, None]
+        vg = v[:, None]
         q[3] += q[2] * vg + 0.5 * q[0] * vg * vg  # kinetic energy of v + v_g, at the old q[2]
         q[2] += q[0] * vg
         self._gust_edges(self.t)
@@ -438,7 +472,7 @@ class Solver:
         """The two held layers of every side at free stream plus gust at time t (the kernels
         hold them over the next step): edges held at still air would block the gust's
         transverse velocity like walls (measured: half the amplitude reached the plate)."""
-        d = self.gust.target_change(self.grid.x, t, float(self.q_inf[0]))
+        d = self._target_change(t)
         q = self.q
         for m in (2, 3):
             row = self.q_inf[m] + d[m - 2]
@@ -613,4 +647,15 @@ class Solver:
             mu0 = mu0_kernel(d[ia - b0 : ib - b0, ja - c0 : jb - c0], self.body.eps)
             weight[ia - i0 : ib - i0, ja - j0 : jb - j0] = mu0
         px, py = control_volume_momentum(x, y, q[0], u, v, weight, box)
+        hd = self.frame_motion(self.t)[1]
+        if hd != 0.0:
+            # In the translating frame the body's lift is S_L - 2 dP_y/dt - 2 H'' M, with M the
+            # fluid mass in the box (the inertial force on it is no force of the body's). The
+            # lab-frame momentum P_y + H' M is returned instead, whose derivative holds H'' M,
+            # and its remaining part H' dM/dt = -H' Q (Q the mass flux out through the faces)
+            # goes into S_L: no difference quotient of the large frame momentum H' M.
+            mass = control_volume_momentum(x, y, q[0], np.ones_like(u), u, weight, box)[0]
+            flux = control_volume_mass_flux(x, y, q[0], u, v, box)
+            py += hd * mass
+            sl -= 2.0 * hd * flux
         return sd, sl, px, py

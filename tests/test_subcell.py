@@ -1,0 +1,174 @@
+"""Sub-cell consistency of the moving plate (docs/dns.md, "Sub-cell consistency").
+
+Physics fixes two answers exactly: a held rigid translation of the plate carries no lift, and a
+held shape's lift does not change when the whole shape is translated. With the geometry moved
+across the grid (body frame `lab`), a translation of a fraction of a cell changes how the
+kernel samples the surfaces and carries lift (0.2-0.3 per unit displacement on the default
+grid); the translating frame (`translating`) places the plate less its chord-mean displacement
+on the grid and carries that displacement in the far field and the inertial force.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from flexwing.dns.bdim import PlateBody
+from flexwing.dns.run import run_steady
+from flexwing.maneuvers import maneuver_from_dict
+
+W = 0.0017453  # the identification pulse's amplitude (0.1 deg)
+
+
+def _const(value):
+    return maneuver_from_dict({"kind": "constant", "value": value})
+
+
+def _ramp(w_max):
+    return maneuver_from_dict(
+        {"kind": "linear_ramp", "w_max": w_max, "a": 100.0, "t1": 0.05, "t2": 0.06}
+    )
+
+
+@pytest.mark.parametrize("k", [1, 2, 3])
+def test_translating_frame_places_the_same_geometry_for_a_translated_shape(k):
+    """Mode k held at W, and the same shape translated by its chord-mean displacement (plus an
+    arbitrary plunge): the geometry on the grid, its rates and the box are the same to
+    round-off (the plunge entry: |h - H| of order eps |H|); the frame's motion takes the rest."""
+    mk = (1.0 - math.cos(k * math.pi)) / (k * math.pi)
+    shifted = {f"mode{k}": _const(W), "plunge": _const(-mk * W + 0.37 * 0.004)}
+    bodies = [
+        PlateBody(thickness=0.009, eps=0.008, inputs={f"mode{k}": _const(W)}, frame="translating"),
+        PlateBody(thickness=0.009, eps=0.008, inputs=shifted, frame="translating"),
+    ]
+    geos = [b.params(b.kinematics(1.0)) for b in bodies]
+    assert np.allclose(geos[0], geos[1], rtol=0.0, atol=4 * np.finfo(float).eps * W)
+    H = [b.frame_motion(b.kinematics(1.0))[0] for b in bodies]
+    assert H[1] - H[0] == pytest.approx(-mk * W + 0.37 * 0.004, abs=4 * np.finfo(float).eps * W)
+    # the lab frame moves the geometry by the translation (the check above is not trivial)
+    lab = PlateBody(thickness=0.009, eps=0.008, inputs=shifted)
+    assert lab.params(lab.kinematics(1.0))[6] == pytest.approx(-mk * W + 0.37 * 0.004)
+
+
+def test_frame_motion_is_the_chord_mean_displacement_and_its_derivatives():
+    """H(t) against the chord-mean of the mean line's vertical position by quadrature, and H',
+    H'' against fourth-order differences of H and H' (on the ramps' 1/a = 0.01 time scale),
+    for pitch, plunge and modes 1-3 at once."""
+    inputs = {
+        "mode1": _ramp(0.01),
+        "mode2": _ramp(-0.004),
+        "mode3": _ramp(0.003),
+        "pitch": _ramp(0.05),
+        "plunge": _ramp(0.02),
+    }
+    body = PlateBody(thickness=0.009, eps=0.008, inputs=inputs, frame="translating")
+    s = np.linspace(0.0, 1.0, 20001)
+
+    def mean_y(t):
+        kin = body.kinematics(t)
+        a = kin.get("pitch")[0]
+        h = kin.get("plunge")[0]
+        n = sum(kin.get(f"mode{k}")[0] * np.sin(k * np.pi * s) for k in (1, 2, 3))
+        y = h - (s - body.pitch_axis) * np.sin(a) + n * np.cos(a)
+        return np.trapezoid(y, s)
+
+    def motion(t, n):
+        return body.frame_motion(body.kinematics(t))[n]
+
+    def d4(n, t, dt):  # fourth-order central difference of H (n = 0) or H' (n = 1)
+        f = [motion(t + m * dt, n) for m in (-2, -1, 1, 2)]
+        return (f[0] - 8 * f[1] + 8 * f[2] - f[3]) / (12 * dt)
+
+    # the round-off scale of H and H': their largest values (the ramps' tanh differences lose
+    # digits relative to those, not to the small tails)
+    peak = [max(abs(motion(t, n)) for t in np.linspace(0.0, 0.2, 401)) for n in (0, 1)]
+    for t in (0.052, 0.055, 0.058, 0.2):
+        H, Hd, Hdd = body.frame_motion(body.kinematics(t))
+        # the trapezoid's error on the mean: h^2/12 max|y''| ~ 1e-10 of the amplitudes
+        assert H == pytest.approx(mean_y(t), abs=1e-10)
+        for n, exact in ((0, Hd), (1, Hdd)):
+            # bound: the difference between steps dt and 2 dt (16x the O(dt^4) error at dt)
+            # plus the round-off of the difference quotient, 30 eps max|H| / dt over the run
+            dt = 2e-4
+            fine, coarse = d4(n, t, dt), d4(n, t, 2 * dt)
+            tol = abs(fine - coarse) + 30 * np.finfo(float).eps * peak[n] / dt
+            assert exact == pytest.approx(fine, abs=tol), (t, n)
+    lab = PlateBody(thickness=0.009, eps=0.008, inputs=inputs)
+    assert lab.frame_motion(lab.kinematics(0.055)) == (0.0, 0.0, 0.0)
+
+
+TRANSLATION_STEADY = {
+    "grid": {"extent": 16.0, "nx": 96, "ny": 80, "dx_min": 0.02, "align_edges": True},
+    "numerics": {"sponge_width": 4.0},
+    "baseflow": {
+        "residual_tol": 1e-5,
+        "t_max": 80.0,
+        "check_every": 1.0,
+        "local_time_step": True,
+    },  # fmt: skip
+    "time": {"viscous": "rkl2"},
+    "run": {"progress_seconds": 30.0},
+}
+
+
+def _held(tmp_path, frame, inputs, name, initial=None):
+    case = {
+        **TRANSLATION_STEADY,
+        "body": {"frame": frame},
+        "inputs": {k: {"kind": "constant", "value": v} for k, v in inputs.items()},
+    }
+    return run_steady(case, tmp_path / f"{name}.nc", initial=initial)
+
+
+def test_held_translation_carries_no_lift_in_the_translating_frame(tmp_path):
+    """A held plunge of 0.375 of the smallest cell (where the lab frame's artefact is largest
+    on the default grid), and mode 1 against the same shape translated by its mean: in the
+    translating frame the plunge's lift is that of the plate at rest (round-off: the base flow's
+    symmetric lift, 1e-12 of the mode's; the target is 0.01 per unit displacement) and the
+    two shapes' lifts agree to the geometry's round-off (their plunge entries differ by
+    ~eps W, the lift by that times an O(1) sensitivity: 1e-9 relative is a wide bound)."""
+    h = 0.375 * TRANSLATION_STEADY["grid"]["dx_min"]
+    plunge = _held(tmp_path, "translating", {"plunge": h}, "plunge")
+    assert abs(plunge.attrs["cl_cv"]) <= 0.01 * h
+    assert abs(plunge.attrs["cl_cv"]) < 1e-12
+    start = tmp_path / "plunge.nc"
+    mode = _held(tmp_path, "translating", {"mode1": W}, "mode1", start)
+    moved = _held(tmp_path, "translating", {"mode1": W, "plunge": -2 * W / math.pi}, "moved", start)
+    assert moved.attrs["cl_cv"] == pytest.approx(mode.attrs["cl_cv"], rel=1e-9)
+    assert mode.attrs["cl_cv"] > 0.5 * W  # the camber lift itself (C_W ~ 1-2 on this grid)
+
+
+def _solid_area(n, offset, grid):
+    """The plate's solid area sum (1 - mu0) dA over the dual cells of the mid-chord column,
+    per unit length, with the n-point cell rule, the plate plunged by `offset` (lab frame)."""
+    from flexwing.dns.bdim import W_FLUID, W_MU0, Kinematics, blend_weights, cell_quadrature
+
+    x, y = grid.x, grid.y
+    i = int(np.argmin(abs(x - 0.5)))
+    body = PlateBody(thickness=0.009, eps=2 * grid.dx_min, quadrature=n)
+    geo = body.params(Kinematics({"plunge": (offset, 0.0, 0.0)}))
+    j0, j1 = 3, y.size - 3
+    w = blend_weights(x, y, i, i + 1, j0, j1, geo, body.eps, 1, *cell_quadrature(n))
+    mu0 = np.where(w[W_FLUID, 0] == 1.0, 1.0, w[W_MU0, 0])
+    dual = 0.5 * (y[j0 + 1 : j1 + 1] - y[j0 - 1 : j1 - 1])
+    return float(np.sum((1.0 - mu0) * dual)), 2.0 * body.h_eff
+
+
+@pytest.mark.parametrize("fraction", [0.0, 0.125, 0.25, 0.375, 0.5])
+def test_cell_averaged_kernel_holds_the_plate_area_at_any_sub_cell_offset(fraction):
+    """The solid area across the plate is 2 h_eff exactly (the kernel's integral); the dual
+    cells tile the column, so the cell-averaged weights sum to it whatever the offset, to the
+    cell rule's error (bound: the 8- and 16-point rules' difference, twice); the node-sampled
+    kernel misses it on the stretched grid by ~1 %, by an amount that changes with the offset."""
+    from flexwing.dns.grid import plate_grid
+
+    grid = plate_grid(extent=16.0, nx=96, ny=80, dx_min=0.02, align_edges=True)
+    h = fraction * grid.dx_min
+    area8, exact = _solid_area(8, h, grid)
+    area16, _ = _solid_area(16, h, grid)
+    assert area8 == pytest.approx(exact, abs=2 * abs(area8 - area16) + 100 * np.finfo(float).eps)
+    assert abs(area8 / exact - 1.0) < 1e-5
+    sampled, _ = _solid_area(1, h, grid)
+    assert abs(sampled / exact - 1.0) > 5e-3
