@@ -56,15 +56,17 @@ def lomax_plunge(t, mach):
     return 4.0 / mach * (1.0 - (1.0 - mach) * t / mach)
 
 
-def _impulsive_start(label, mach, *, nx=200, ny=160, dx_min=0.01, t_after=0.12, rate=0.01):
+def _impulsive_start(
+    label, mach, *, nx=200, ny=160, dx_min=0.01, t_after=0.12, rate=0.01, frame="lab"
+):
     gas = Gas(reynolds=100.0, mach=mach)
     g = plate_grid(extent=20.0, nx=nx, ny=ny, dx_min=dx_min)
     t1 = 0.3
     man = maneuver_from_dict(
         {"kind": "linear_ramp", "w_max": rate, "a": 400.0, "t1": t1, "t2": t1 + 1.0}
     )  # velocity step of size `rate` at t1, rise time ~ 1/a
-    s = Solver(g, gas, PlateBody(thickness=0.009, eps=2 * dx_min, inputs={label: man}),
-               sponge_width=4.0, sponge_strength=5.0)  # fmt: skip
+    body = PlateBody(thickness=0.009, eps=2 * dx_min, inputs={label: man}, frame=frame)
+    s = Solver(g, gas, body, sponge_width=4.0, sponge_strength=5.0)
     s.apply_body(s.q, 0.0)
     rows, mb = [], []
     while s.t < t1 + t_after:
@@ -82,13 +84,17 @@ def _at(rows, tau, column=1):
     return rows[i, column], rows[i, 2]
 
 
-def test_plunge_piston_lift_coarse():
-    """Reference: Lomax's indicial lift (anchors.md), 10% at t = 0.02 after the start."""
-    rows = _impulsive_start("plunge", 0.2, t_after=0.05)
+@pytest.mark.parametrize("frame", ["lab", "translating"])
+def test_plunge_piston_lift_coarse(frame):
+    """Reference: Lomax's indicial lift (anchors.md), 10% at t = 0.02 after the start; in the
+    translating frame the plate stays on its nodes and the fluid is accelerated instead (the
+    far field's -h_dot, the inertial force -rho h_ddot, the lift's -2 h_ddot M)."""
+    rows = _impulsive_start("plunge", 0.2, t_after=0.05, frame=frame)
     for column in (1, 3):  # the body kernel and the momentum balance
         cl, hd = _at(rows, 0.02, column)
         name = ("", "kernel", "", "momentum")[column]
-        print(f"coarse plunge {name}: DNS/theory {cl / (-lomax_plunge(0.02, 0.2) * hd):.3f}")
+        print(f"coarse plunge {frame} {name}: DNS/theory "
+              f"{cl / (-lomax_plunge(0.02, 0.2) * hd):.3f}")  # fmt: skip
         assert cl == pytest.approx(-lomax_plunge(0.02, 0.2) * hd, rel=0.10), column
 
 
