@@ -9,7 +9,7 @@ numerics) of the campaign `--configfile`s' base-flow case:
     python benchmarks/subcell_scan.py --tag base --body '{"frame": "lab"}' \
         --offsets 0.125 0.25 0.375 0.5 --out docs/results/subcell/subcell_scan.csv
     python benchmarks/subcell_scan.py --tag o0 --body '{"bdim_order": 0, "frame": "lab"}' ...
-    python benchmarks/subcell_scan.py --tag nofilt --overrides '{"numerics": {"filter_sigma": 0}}' ...
+    python benchmarks/subcell_scan.py --tag nofilt --overrides '{"numerics": {"filter_sigma": 0}}'
     python benchmarks/subcell_scan.py --tag zm1 --input mode1 --body '{"frame": "lab"}' ...
     python benchmarks/subcell_scan.py --out docs/results/subcell/subcell_scan.csv --plot fig.png
 
@@ -137,7 +137,8 @@ def main(argv=None) -> int:
         ds = run_steady(c, work / f"{args.tag}_{args.input}_{f:g}.nc", initial=str(base))
         row = dict(
             tag=args.tag, input=args.input, offset_cells=f, plunge=h, value=w,
-            body=json.dumps(json.loads(args.body)), overrides=json.dumps(json.loads(args.overrides)),
+            body=json.dumps(json.loads(args.body)),
+            overrides=json.dumps(json.loads(args.overrides)),
             dx_min=dx, cl_cv=ds.attrs["cl_cv"], cl_kernel=ds.attrs["cl"], cd_cv=ds.attrs["cd_cv"],
             cd_kernel=ds.attrs["cd"], cl_cv_spread=ds.attrs["cl_cv_spread"],
             wall_s=round(time.perf_counter() - t0, 1),

@@ -172,3 +172,61 @@ def test_cell_averaged_kernel_holds_the_plate_area_at_any_sub_cell_offset(fracti
     assert abs(area8 / exact - 1.0) < 1e-5
     sampled, _ = _solid_area(1, h, grid)
     assert abs(sampled / exact - 1.0) > 5e-3
+
+
+@pytest.mark.physics
+@pytest.mark.parametrize("overlay", [None, "config/converged.yaml"], ids=["default", "converged"])
+def test_campaign_grids_hold_translation_without_lift(tmp_path, overlay):
+    """The campaign's grid and body (the default and the converged profile's): a held plunge of
+    the pulse's amplitude (0.43 and 0.84 of the smallest cell) carries the base flow's lift
+    (round-off; target 0.01 per unit h, the lab frame gives 0.34 and 0.056), and modes 1 and 3
+    held at W keep their lift to 1e-9 when translated by their mean (target 0.5 % and 0.3 %;
+    the lab frame: -8.3 / -14 % and -1.6 %)."""
+    from conftest import ROOT, load_campaign
+
+    from flexwing.cases import baseflow_case
+    from flexwing.dns.run import run_baseflow
+
+    config = load_campaign(*([ROOT / overlay] if overlay else []))
+    assert config["body"]["frame"] == "translating"
+    case = baseflow_case(config, config["mach"][0])
+    base = tmp_path / "base.nc"
+    run_baseflow(dict(case), base)
+
+    def held(inputs, name):
+        c = {**case, "inputs": {k: {"kind": "constant", "value": v} for k, v in inputs.items()}}
+        return run_steady(c, tmp_path / f"{name}.nc", initial=str(base)).attrs["cl_cv"]
+
+    assert abs(held({"plunge": W}, "plunge")) <= 1e-12
+    for k in (1, 3):
+        lift = held({f"mode{k}": W}, f"mode{k}")
+        moved = held({f"mode{k}": W, "plunge": -2 * W / (k * math.pi)}, f"moved{k}")
+        assert moved == pytest.approx(lift, rel=1e-9), k
+
+
+def test_subcell_scan_script_writes_its_rows_and_figure(tmp_path):
+    """benchmarks/subcell_scan.py on the tiny campaign's grid: one row per offset with the
+    held plunge and its lift, appended to the table; the lab frame's lift of a 3/8-cell plunge
+    is nonzero and the translating frame's is the base flow's (round-off); the figure is drawn
+    from the table."""
+    import importlib.util
+
+    import pandas as pd
+    from conftest import ROOT
+
+    spec = importlib.util.spec_from_file_location("scan", ROOT / "benchmarks/subcell_scan.py")
+    scan = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(scan)
+    table = tmp_path / "scan.csv"
+    common = ["--configfile", str(ROOT / "config/config.yaml"), "--configfile",
+              str(ROOT / "tests/configs/tiny.yaml"), "--offsets", "0.375", "--out", str(table),
+              "--workdir", str(tmp_path)]  # fmt: skip
+    assert scan.main([*common, "--tag", "base", "--body", '{"frame": "lab"}']) == 0
+    assert scan.main([*common, "--tag", "frame"]) == 0
+    rows = pd.read_csv(table)
+    assert list(rows["tag"]) == ["base", "frame"]
+    assert rows["plunge"].iloc[0] == pytest.approx(0.375 * rows["dx_min"].iloc[0], rel=1e-15)
+    assert abs(rows["cl_cv"].iloc[0]) > 1e-3 * rows["plunge"].iloc[0]
+    assert abs(rows["cl_cv"].iloc[1]) < 1e-12
+    assert scan.main(["--out", str(table), "--plot", str(tmp_path / "scan.png")]) == 0
+    assert (tmp_path / "scan.png").stat().st_size > 10_000

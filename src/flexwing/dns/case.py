@@ -84,8 +84,9 @@ BODY_SCHEMA = {
             "maximum": 8,
             "default": 1,
             "description": "Gauss points per cell direction for the BDIM kernel's moments: 1 "
-            "samples mu0 and mu1 at the nodes; more average them over each node's cell, which "
-            "makes the body's weights consistent under sub-cell motion (docs/dns.md)",
+            "samples mu0 and mu1 at the nodes; more average them over each node's dual cell, "
+            "which holds the plate's solid area at any sub-cell offset but leaves the lift of a "
+            "held sub-cell translation as it is (docs/dns.md, sub-cell consistency)",
         },
         "frame": {
             "type": "string",
