@@ -414,9 +414,10 @@ def blend_weights(x, y, i0, i1, j0, j1, geo, eps, order, qs, qw):
     (qs, qw) is the cell rule (`cell_quadrature`): with one point mu0 and mu1 are sampled at the
     node; with more, they are the kernel's averages over the node's dual cell.  A sampled kernel
     of a body that sits between nodes is not invariant under a sub-cell translation (its
-    discrete moments change with the offset); the cell average is, to the rule's accuracy, on a
-    uniform grid: the sum of the averages over the cells is the kernel's integral, whatever the
-    offset (docs/dns.md, "Sub-cell consistency")."""
+    discrete moments change with the offset); the cell averages are, to the rule's accuracy:
+    the dual cells tile the plane, so the sum of the averages is the kernel's integral whatever
+    the offset (on any grid). The lift of a held sub-cell translation is not removed by it
+    (docs/dns.md, "Sub-cell consistency")."""
     w = np.zeros((9, i1 - i0, j1 - j0))
     delta = 1e-3 * eps  # central differences for the normal: O(delta^2) error
     for i in prange(i0, i1):

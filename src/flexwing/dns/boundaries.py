@@ -66,8 +66,3 @@ class Gust:
         """v_g at the plate's leading edge (x = 0) at the time(s) t: the input of the gust's
         lift model (`flexwing.disturbance`)."""
         return self.v(0.0, t)
-
-    def target_change(self, x, t: float, rho_inf: float) -> np.ndarray:
-        """(2, nx): the sponge target's change in y momentum and energy at time t."""
-        vg = self.v(x, t)
-        return np.stack([rho_inf * vg, 0.5 * rho_inf * vg * vg])

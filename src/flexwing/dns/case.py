@@ -298,9 +298,6 @@ def validate_case(case: dict) -> dict:
             maneuver_from_dict(data["feedback"]["reference"])
         except (ValueError, TypeError, KeyError) as exc:
             raise CaseError(f"case key 'feedback.reference': {exc}") from None
-    for key, default in (("kernel_quadrature", 1), ("frame", "lab")):  # keys unchanged
-        if data["body"].get(key) == default:
-            del data["body"][key]
     g = data["grid"]
     if g.get("align_edges") is False:
         del g["align_edges"]

@@ -62,7 +62,7 @@ def _baseflow_key(case: dict) -> str:
     sub["body"] = {"thickness": b["thickness"], "kernel_width": b["kernel_width"]}
     if b["bdim_order"] != 0:  # keys of order-0 base flows unchanged
         sub["body"]["bdim_order"] = b["bdim_order"]
-    if "kernel_quadrature" in b:  # absent for the sampled kernel: keys unchanged
+    if b["kernel_quadrature"] != 1:  # the sampled kernel's base flows keep their keys
         sub["body"]["kernel_quadrature"] = b["kernel_quadrature"]
     sub.update(_march(case))
     return case_hash(sub)

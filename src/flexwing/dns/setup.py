@@ -36,8 +36,8 @@ def build_body(case: dict, grid, with_inputs: bool = True) -> PlateBody:
         inputs=inputs,
         pitch_axis=b["pitch_axis"],
         order=b["bdim_order"],
-        quadrature=b.get("kernel_quadrature", 1),
-        frame=b.get("frame", "lab"),
+        quadrature=b["kernel_quadrature"],
+        frame=b["frame"],
     )
 
 
