@@ -117,7 +117,10 @@ def main(argv=None) -> int:
     config, case = _cases(args)
     work = Path(args.workdir)
     work.mkdir(parents=True, exist_ok=True)
-    key = json.dumps({k: v for k, v in case.items() if k != "inputs"}, sort_keys=True)
+    # the base flow of the plate at rest: the same in either frame (H = 0 without inputs)
+    body = {k: v for k, v in case["body"].items() if k != "frame"}
+    key = json.dumps({**{k: v for k, v in case.items() if k != "inputs"}, "body": body},
+                     sort_keys=True)  # fmt: skip
     base = work / f"base_{hashlib.sha256(key.encode()).hexdigest()[:12]}.nc"
     if not base.exists():
         run_baseflow(copy.deepcopy(case), base, log=sys.stderr)
@@ -126,7 +129,6 @@ def main(argv=None) -> int:
     w = float(config["pulse"]["w_max"]) if k else 0.0
     mean = (1.0 - math.cos(k * math.pi)) / (k * math.pi) if k else 0.0
     out = Path(args.out)
-    new = not out.exists()
     out.parent.mkdir(parents=True, exist_ok=True)
     for f in args.offsets:
         h = f * dx - mean * w
@@ -143,11 +145,10 @@ def main(argv=None) -> int:
             cd_kernel=ds.attrs["cd"], cl_cv_spread=ds.attrs["cl_cv_spread"],
             wall_s=round(time.perf_counter() - t0, 1),
         )  # fmt: skip
-        with open(out, "a", newline="") as fh:
+        with open(out, "a", newline="") as fh:  # the header with the first row of a new table
             wr = csv.DictWriter(fh, fieldnames=FIELDS)
-            if new:
+            if fh.tell() == 0:
                 wr.writeheader()
-                new = False
             wr.writerow(row)
         print(json.dumps(row), flush=True)
     return 0
