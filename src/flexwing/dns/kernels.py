@@ -190,6 +190,20 @@ def _viscous_terms(prim, dy, i, j, a, b, d, e, ja, jb, jd, je,
     return u0, v0, div_tx, div_ty, phi, kappa * (Txx + Tyy)
 
 
+@njit(inline="always", **_OPTS)
+def _add_to_stage(out, acc, m, i, j, s, c_stage, c_acc, mode):
+    """A source s of component m at node (i, j) into a stage written by rhs_stage in `mode`
+    (RHS_ONLY: out += s; RK_FIRST/RK_MIDDLE: out += c_stage s, acc += c_acc s; RK_LAST:
+    out += c_acc s)."""
+    if mode == RHS_ONLY:
+        out[m, i, j] += s
+    elif mode == RK_LAST:
+        out[m, i, j] += c_acc * s
+    else:
+        out[m, i, j] += c_stage * s
+        acc[m, i, j] += c_acc * s
+
+
 @njit(parallel=True, **_OPTS)
 def sponge_source(out, acc, sigx, sigy, src, c_stage, c_acc, mode):
     """Add the sponge's pull toward a moved target, sigma (q_target - q_inf) with the change
@@ -203,14 +217,7 @@ def sponge_source(out, acc, sigx, sigy, src, c_stage, c_acc, mode):
             if sg == 0.0:
                 continue
             for m in range(2, 4):
-                s = sg * src[m - 2, i]
-                if mode == RHS_ONLY:
-                    out[m, i, j] += s
-                elif mode == RK_LAST:
-                    out[m, i, j] += c_acc * s
-                else:
-                    out[m, i, j] += c_stage * s
-                    acc[m, i, j] += c_acc * s
+                _add_to_stage(out, acc, m, i, j, sg * src[m - 2, i], c_stage, c_acc, mode)
 
 
 @njit(parallel=True, **_OPTS)
@@ -223,13 +230,7 @@ def frame_source(out, acc, q_in, accel, c_stage, c_acc, mode):
         for j in range(2, ny - 2):
             for m in range(2, 4):
                 s = -accel * q_in[0 if m == 2 else 2, i, j]  # rho, then rho v
-                if mode == RHS_ONLY:
-                    out[m, i, j] += s
-                elif mode == RK_LAST:
-                    out[m, i, j] += c_acc * s
-                else:
-                    out[m, i, j] += c_stage * s
-                    acc[m, i, j] += c_acc * s
+                _add_to_stage(out, acc, m, i, j, s, c_stage, c_acc, mode)
 
 
 @njit(parallel=True, **_OPTS)
