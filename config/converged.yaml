@@ -13,7 +13,12 @@
 # blend (docs/dns.md), its filter clocked by the acoustic step (clocked by the explicit step,
 # viscous-limited here, it lifted mode 3's held lift 2.3 % above the steady-lift study's, 0.85 %
 # with the acoustic clock: docs/dns.md).
-body: {kernel_width: 1.5}
+# Frame: the lab frame (the plate's geometry moves on the grid), unlike config/config.yaml. This
+# profile's results (docs/results/converged/) and the lean family's converged bands it is
+# checked against were measured in the lab frame; in the translating frame its grid gives
+# C_W 2.217 / 2.095 / 0.605, mode 3's depending on the shape's sub-cell position by a factor of
+# 1.7 (docs/dns.md, "Sub-cell consistency"). It moves to the frame with those references.
+body: {kernel_width: 1.5, frame: lab}
 grid: {extent: 30.0, nx: 207, ny: 166, dx_min: 0.0020713292, align_edges: true}
 solver: {viscous: rkl2, split: rebalanced, step_independent: true, filter_time: acoustic}
 baseflow: {local_time_step: true, residual_tol: 3.0e-6}

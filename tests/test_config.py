@@ -128,6 +128,7 @@ def test_converged_profile_runs_the_lean_s2_grid_with_rkl2_and_the_step_independ
         assert case["numerics"]["step_independent"] is True, job
         assert case["numerics"]["filter_time"] == "acoustic", job
         assert case["body"]["kernel_width"] == 1.5, job
+        assert case["body"]["frame"] == "lab", job  # its references are the lab frame's
     assert len(conv["sine"]["omega"]) >= 2 and conv["modes"] == [1, 2, 3]
 
 
