@@ -1,17 +1,17 @@
-closed_loop_spectral_radius: 0.9999997062270177
+closed_loop_spectral_radius: 0.9999993288199145
 stable: true
-disk_gain_margin_db_mode1: 11.099979877687824
-disk_phase_margin_deg_mode1: 58.8629689915698
-disk_gain_margin_db_mode2: 9.652179624649161
-disk_phase_margin_deg_mode2: 53.56230225266435
-disk_gain_margin_db_mode3: 29.905827741192525
-disk_phase_margin_deg_mode3: 86.33804192117111
-disk_gain_margin_db_min: 9.652179624649161
-disk_phase_margin_deg_min: 53.56230225266435
-disk_gain_margin_db_output: 12.199061183797394
-disk_phase_margin_deg_output: 62.413631855834154
-S_peak: 1.3172604567458357
-S_peak_omega: 18.385712718158448
+disk_gain_margin_db_mode1: 11.140495761606248
+disk_phase_margin_deg_mode1: 59.000889819346675
+disk_gain_margin_db_mode2: 9.87852313338861
+disk_phase_margin_deg_mode2: 54.43983548647409
+disk_gain_margin_db_mode3: 30.77203105604188
+disk_phase_margin_deg_mode3: 86.68540911967015
+disk_gain_margin_db_min: 9.87852313338861
+disk_phase_margin_deg_min: 54.43983548647409
+disk_gain_margin_db_output: 12.231200205236835
+disk_phase_margin_deg_output: 62.511646214962774
+S_peak: 1.316157145923297
+S_peak_omega: 18.508917091852016
 rhp_zeros_z: []
 rhp_zeros_s: []
 S_at_rhp_zeros: []
@@ -34,7 +34,7 @@ design:
   actuator_damping: 0.7
   design_order: 10
   delay: 0.07500000000000001
-  gamma: 0.8760575495165017
+  gamma: 0.8741981325180488
   controller_order: 13
   states:
   - k1
