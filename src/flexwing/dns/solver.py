@@ -372,13 +372,12 @@ class Solver:
             q_in, self._prim, self._dy, out, self.q, self._acc, g.ix, g.iy, g.sx, g.sy,
             self.sigx, self.sigy, self.q_inf, mu, kappa, dt_stage, dt_acc, mode, tau, balance,
         )  # fmt: skip
-        src = self._target_change(t_stage)
+        frame = self.frame_motion(t_stage)  # the body's inputs evaluated once per stage
+        src = self._target_change(t_stage, frame)
         if src is not None and src.any():
             K.sponge_source(out, self._acc, self.sigx, self.sigy, src, dt_stage, dt_acc, mode)
-        if self.moving_frame:
-            accel = self.frame_motion(t_stage)[2]
-            if accel != 0.0:
-                K.frame_source(out, self._acc, q_in, accel, dt_stage, dt_acc, mode)
+        if frame[2] != 0.0:
+            K.frame_source(out, self._acc, q_in, frame[2], dt_stage, dt_acc, mode)
 
     def frame_motion(self, t: float) -> tuple[float, float, float]:
         """(H, H', H'') of the body's translating frame at time t (zero in the lab frame)."""
@@ -386,19 +385,20 @@ class Solver:
             return 0.0, 0.0, 0.0
         return self.body.frame_motion(self.body.kinematics(t))
 
-    def _far_field_v(self, t: float):
+    def _far_field_v(self, t: float, frame=None):
         """The far field's transverse velocity at time t on the x nodes: the gust's, less the
-        translating frame's velocity; None for still air in the lab frame."""
+        translating frame's velocity (`frame`: its (H, H', H'') at t when the caller has it);
+        None for still air in the lab frame."""
         v = None if self.gust is None else self.gust.v(self.grid.x, t)
         if self.moving_frame:
-            hd = self.frame_motion(t)[1]
+            hd = (frame if frame is not None else self.frame_motion(t))[1]
             v = (np.zeros_like(self.grid.x) if v is None else v) - hd
         return v
 
-    def _target_change(self, t: float):
+    def _target_change(self, t: float, frame=None):
         """(2, nx): the sponge target's change in y momentum and energy at time t (the far
         field's transverse velocity v: rho v and rho v^2 / 2), or None."""
-        v = self._far_field_v(t)
+        v = self._far_field_v(t, frame)
         if v is None:
             return None
         rho = float(self.q_inf[0])
