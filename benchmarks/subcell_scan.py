@@ -103,6 +103,7 @@ def main(argv=None) -> int:
     )
     p.add_argument("--out", required=True, help="CSV to append the rows to")
     p.add_argument("--workdir", default="results/subcell", help="where the runs' files go")
+    p.add_argument("--base", help="the base flow to start from (default: made in --workdir)")
     p.add_argument("--plot", metavar="PNG", help="only draw the figure of the table --out")
     args = p.parse_args(argv)
     if args.plot:
@@ -122,7 +123,9 @@ def main(argv=None) -> int:
     key = json.dumps({**{k: v for k, v in case.items() if k != "inputs"}, "body": body},
                      sort_keys=True)  # fmt: skip
     base = work / f"base_{hashlib.sha256(key.encode()).hexdigest()[:12]}.nc"
-    if not base.exists():
+    if args.base:
+        base = Path(args.base)
+    elif not base.exists():
         run_baseflow(copy.deepcopy(case), base, log=sys.stderr)
     dx = build_grid(validate_case(copy.deepcopy(case))).dx_min
     k = mode_number(args.input)

@@ -38,9 +38,10 @@ import numpy as np
 from numba import njit, prange
 
 from ..labels import RIGID_INPUTS, mode_number
+from .mapping import mean_line_mapping
 
 PLATE, CYLINDER = 0.0, 1.0
-FRAMES = ("lab", "translating")  # the frame the plate's geometry is placed in (`PlateBody`)
+FRAMES = ("lab", "translating", "mapped")  # where the plate's geometry is placed (`PlateBody`)
 
 
 def mu0_kernel(d: np.ndarray, eps: float) -> np.ndarray:
@@ -98,8 +99,12 @@ class PlateBody:
     vertical displacement H(t) of the mean line (`frame_motion`: the plunge, the modes' means
     and the pitch's), so that the geometry placed on the grid is the plate less that
     translation and a held translation changes nothing on the grid; the solver adds the
-    frame's far-field velocity -H' and its inertial force -rho H'' (`Solver`). "lab": the
-    geometry moves on the grid as it moves in the lab.
+    frame's far-field velocity -H' and its inertial force -rho H'' (`Solver`). "mapped": the
+    same frame, and the rest of the mean line's displacement r(x, t) (pitch's rotation about the
+    chord's middle and the modes' shapes less their means) goes into a mapping of the grid's
+    columns (`mapping`, `dns.mapping`): the geometry placed on the grid is the flat plate at
+    rest and only its velocity, r_t, moves; the solver adds the mapping's metric terms. "lab":
+    the geometry moves on the grid as it moves in the lab.
     """
 
     def __init__(
@@ -168,23 +173,46 @@ class PlateBody:
         )
         return H, Hd, Hdd
 
-    def _plunge(self, kin: Kinematics) -> tuple[float, float]:
-        """The plunge and its rate of the geometry on the grid: the lab's less the frame's."""
+    def _placed(self, kin: Kinematics):
+        """(alpha, alpha_dot, h, h_dot, [(k, W_k, W_k_dot)]): the geometry placed on the grid
+        and its rates. lab: the inputs; translating: the plunge less the frame's H; mapped:
+        the flat plate at rest on the grid with the rates of the mapped mean line
+        (`mapping`), so that its velocity is r_t."""
+        alpha, alpha_dot, _ = kin.get("pitch")
         h, h_dot, _ = kin.get("plunge")
+        modes = [(k, *kin.get(label)[:2]) for label, k in self.modes]
         if self.frame == "lab":
-            return h, h_dot
-        H, Hd, _ = self.frame_motion(kin)
-        return h - H, h_dot - Hd
+            return alpha, alpha_dot, h, h_dot, modes
+        _, Hd, _ = self.frame_motion(kin)
+        if self.frame == "translating":
+            H = self.frame_motion(kin)[0]
+            return alpha, alpha_dot, h - H, h_dot - Hd, modes
+        ca, sa = math.cos(alpha), math.sin(alpha)
+        rates = [(k, 0.0, ca * wd - sa * alpha_dot * w) for k, w, wd in modes]
+        return 0.0, ca * alpha_dot, 0.0, h_dot - Hd, rates
 
-    def _mean_line(self, s, kin: Kinematics):
+    def mapping(self, kin: Kinematics, x):
+        """(r, r_x, r_xx, r_t) on the x nodes of the mapped frame (`dns.mapping`): the mean
+        line's vertical position -(x - x_p) sin(alpha) + cos(alpha) sum_k W_k sin(k pi x) less
+        its chord-mean (the frame's H carries that and the plunge); None in the other frames."""
+        if self.frame != "mapped":
+            return None
+        alpha, alpha_dot, _ = kin.get("pitch")
+        ca, sa = math.cos(alpha), math.sin(alpha)
+        terms = [("linear", -sa, -ca * alpha_dot, 0)]
+        for label, k in self.modes:
+            w, wd, _ = kin.get(label)
+            terms.append(("sine", ca * w, ca * wd - sa * alpha_dot * w, k))
+        return mean_line_mapping(x, self.chord, terms)
+
+    def _mean_line(self, s, placed):
         """n_c(s), its time derivative and slope dn_c/ds in body coordinates."""
         c = self.chord
         sc = np.clip(s, 0.0, c)
         n = np.zeros_like(sc)
         ndot = np.zeros_like(sc)
         slope = np.zeros_like(sc)
-        for label, k in self.modes:
-            w, wd, _ = kin.get(label)
+        for k, w, wd in placed:
             arg = k * np.pi * sc / c
             sn = np.sin(arg)
             n += w * sn
@@ -194,8 +222,7 @@ class PlateBody:
 
     def params(self, kin: Kinematics) -> np.ndarray:
         """Packed geometry for the numba kernels (see `body_point`)."""
-        alpha, alpha_dot, _ = kin.get("pitch")
-        h, h_dot = self._plunge(kin)
+        alpha, alpha_dot, h, h_dot, modes = self._placed(kin)
         p = [
             PLATE,
             self.h_eff,
@@ -205,10 +232,9 @@ class PlateBody:
             alpha_dot,
             h,
             h_dot,
-            float(len(self.modes)),
+            float(len(modes)),
         ]
-        for label, k in self.modes:
-            w, wd, _ = kin.get(label)
+        for k, w, wd in modes:
             p += [float(k), w, wd]
         return np.array(p)
 
@@ -216,14 +242,13 @@ class PlateBody:
         """Signed distance d and body velocity (u_b, v_b) at points (X, Y) (in the body's
         frame: the translating frame's velocity is not in v_b)."""
         kin = kin or self.kinematics(t)
-        alpha, alpha_dot, _ = kin.get("pitch")
-        h, h_dot = self._plunge(kin)
+        alpha, alpha_dot, h, h_dot, modes = self._placed(kin)
         xp = self.pitch_axis
         ca, sa = np.cos(alpha), np.sin(alpha)
         dx, dyy = X - xp, Y - h
         s = xp + dx * ca - dyy * sa
         nn = dx * sa + dyy * ca
-        nc, ncdot, slope = self._mean_line(s, kin)
+        nc, ncdot, slope = self._mean_line(s, modes)
         n_rel = (nn - nc) / np.sqrt(1.0 + slope * slope)
         d = rectangle_sdf(s, n_rel, 0.5 * self.chord, self.h_eff, 0.5 * self.chord)
         # material velocity of the body point at (s, nn): rigid motion plus deflection rate

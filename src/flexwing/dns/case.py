@@ -90,12 +90,14 @@ BODY_SCHEMA = {
         },
         "frame": {
             "type": "string",
-            "enum": ["lab", "translating"],
+            "enum": ["lab", "translating", "mapped"],
             "default": "lab",
             "description": "where the plate's geometry is placed: lab moves it on the grid; "
             "translating runs in the frame of the mean line's chord-mean displacement, so that "
             "a rigid translation (plunge, the modes' means) never moves the body across the "
-            "grid (docs/dns.md, sub-cell consistency)",
+            "grid; mapped adds a mapping of the grid's columns that follows the rest of the "
+            "mean line, so that no part of the plate moves across the grid "
+            "(docs/dns.md, sub-cell consistency)",
         },
         "pitch_axis": {
             "type": "number",

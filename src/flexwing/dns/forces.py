@@ -128,7 +128,7 @@ def _face_index(c: np.ndarray, value: float) -> int:
     return k
 
 
-def control_volume_forces(x, y, rho, u, v, p, mu: float, p_inf: float, box):
+def control_volume_forces(x, y, rho, u, v, p, mu: float, p_inf: float, box, metric=None):
     """(C_D, C_L) on everything inside the rectangle `box` from the momentum balance on its faces.
 
     For a steady flow the force on the body equals the integral over the box faces of
@@ -138,6 +138,11 @@ def control_volume_forces(x, y, rho, u, v, p, mu: float, p_inf: float, box):
     grid lines (the nodes nearest the requested box), the integrals are trapezoidal and the
     stresses use second-order central differences: the faces are in the smooth outer flow, far
     from the immersed body's kernel, which makes this an independent check of `force_box`.
+
+    `metric` = (m, r_t) on the x nodes: the mapped frame's slope and rate (`dns.mapping`). The
+    derivatives are then the mapped ones (d/dx = d/dxi - m d/deta), and a face of constant eta
+    is the moving curve y = eta + r(x, t): its normal element is (-m, 1) dxi and the fluid
+    crosses it at v - m u - r_t. The mapping must vanish on the faces of constant x.
     """
     x0, x1, y0, y1 = box
     i0, i1 = _face_index(x, x0), _face_index(x, x1)
@@ -147,11 +152,18 @@ def control_volume_forces(x, y, rho, u, v, p, mu: float, p_inf: float, box):
     r, uu, vv, pp = rho[sub], u[sub], v[sub], p[sub]
     ux, uy = np.gradient(uu, xs, ys)
     vx, vy = np.gradient(vv, xs, ys)
+    m = rt = np.zeros(xs.size)
+    if metric is not None:
+        m, rt = metric[0][sub[0]], metric[1][sub[0]]
+        ux = ux - m[:, None] * uy
+        vx = vx - m[:, None] * vy
     div = ux + vy
     txx = mu * (2.0 * ux - 2.0 / 3.0 * div)
     tyy = mu * (2.0 * vy - 2.0 / 3.0 * div)
     txy = mu * (uy + vx)
     a0, a1, b0, b1 = 1, xs.size - 2, 1, ys.size - 2  # face indices inside the sub-box
+    if metric is not None and (m[a0] != 0.0 or m[a1] != 0.0 or rt[a0] != 0.0 or rt[a1] != 0.0):
+        raise ValueError("the mapping reaches the control volume's faces of constant x")
     fx = fy = 0.0
     jj = slice(b0, b1 + 1)
     dp = pp - p_inf
@@ -159,21 +171,33 @@ def control_volume_forces(x, y, rho, u, v, p, mu: float, p_inf: float, box):
         fx += s * np.trapezoid(-dp[i, jj] + txx[i, jj] - r[i, jj] * uu[i, jj] ** 2, ys[jj])
         fy += s * np.trapezoid(txy[i, jj] - r[i, jj] * vv[i, jj] * uu[i, jj], ys[jj])
     ii = slice(a0, a1 + 1)
-    for j, s in ((b1, 1.0), (b0, -1.0)):  # faces of normal +-y
-        fx += s * np.trapezoid(txy[ii, j] - r[ii, j] * uu[ii, j] * vv[ii, j], xs[ii])
-        fy += s * np.trapezoid(-dp[ii, j] + tyy[ii, j] - r[ii, j] * vv[ii, j] ** 2, xs[ii])
+    for j, s in ((b1, 1.0), (b0, -1.0)):  # faces of normal +-y: (-m, 1) dxi on a mapped grid
+        mi = m[ii]
+        cross = vv[ii, j] - mi * uu[ii, j] - rt[ii]  # the velocity across the moving face
+        fx += s * np.trapezoid(
+            mi * (dp[ii, j] - txx[ii, j]) + txy[ii, j] - r[ii, j] * uu[ii, j] * cross, xs[ii]
+        )
+        fy += s * np.trapezoid(
+            -dp[ii, j] + tyy[ii, j] - mi * txy[ii, j] - r[ii, j] * vv[ii, j] * cross, xs[ii]
+        )
     return 2.0 * float(fx), 2.0 * float(fy)
 
 
-def control_volume_mass_flux(x, y, rho, u, v, box) -> float:
+def control_volume_mass_flux(x, y, rho, u, v, box, metric=None) -> float:
     """The mass flux out of the rectangle `box` through its faces, the integral of rho u . n
-    (trapezoidal, on the grid lines of `control_volume_forces`)."""
+    (trapezoidal, on the grid lines of `control_volume_forces`; `metric` as there: the flux
+    across a moving face of constant eta is rho (v - m u - r_t))."""
     x0, x1, y0, y1 = box
     i0, i1 = _face_index(x, x0), _face_index(x, x1)
     j0, j1 = _face_index(y, y0), _face_index(y, y1)
     jj, ii = slice(j0, j1 + 1), slice(i0, i1 + 1)
     out = np.trapezoid((rho * u)[i1, jj] - (rho * u)[i0, jj], y[jj])
-    out += np.trapezoid((rho * v)[ii, j1] - (rho * v)[ii, j0], x[ii])
+    if metric is None:
+        out += np.trapezoid((rho * v)[ii, j1] - (rho * v)[ii, j0], x[ii])
+    else:
+        m, rt = metric[0][ii], metric[1][ii]
+        for j, s in ((j1, 1.0), (j0, -1.0)):
+            out += s * np.trapezoid(rho[ii, j] * (v[ii, j] - m * u[ii, j] - rt), x[ii])
     return float(out)
 
 

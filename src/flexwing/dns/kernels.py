@@ -146,11 +146,16 @@ def _d2(fa, fb, f0, fd, fe):
 
 @njit(inline="always", **_OPTS)
 def _viscous_terms(prim, dy, i, j, a, b, d, e, ja, jb, jd, je,
-                   cx, cxx, csx, cy, cyy, csy, mu, kappa):  # fmt: skip
+                   cx, cxx, csx, cy, cyy, csy, mu, kappa, mi, mpi):  # fmt: skip
     """The viscous and heat-conduction terms at node (i, j) from the primitives and the
     y-derivatives u_y, v_y: (u, v, div tau_x, div tau_y, the dissipation tau : grad u, the heat
     conduction kappa lap T). a, b, d, e are i-2, i-1, i+1, i+2, ja ... je the same in j; the c*
-    are the metric factors of the D1/D2 stencils. Inlined into the kernels that use it."""
+    are the metric factors of the D1/D2 stencils. Inlined into the kernels that use it.
+
+    mi, mpi: the mapped frame's slope m = r_x and its derivative m_x at row i (`dns.mapping`):
+    the x-derivatives become d/dxi - m d/deta, so that u_x -> u_x - m u_y and
+    u_xx -> u_xx - 2 m u_xy + m^2 u_yy - m_x u_y (and the same for v, T). Zero leaves the
+    Cartesian terms as they are, bit for bit (the kernels pass 0.0 without a mapping)."""
     c43 = 4.0 / 3.0
     c13 = 1.0 / 3.0
     c23 = 2.0 / 3.0
@@ -181,6 +186,24 @@ def _viscous_terms(prim, dy, i, j, a, b, d, e, ja, jb, jd, je,
     uyy = cyy * t2u + csy * t1u
     vyy = cyy * t2v + csy * t1v
     Tyy = cyy * t2T + csy * t1T
+    if mi != 0.0 or mpi != 0.0:  # the mapped frame's metric (`dns.mapping`)
+        Ty = cy * t1T
+        # T_xy from T_y on the neighbouring rows (u_y, v_y come from dy; T_y is not stored)
+        cxy = cx * cy
+        Txy = cxy * (
+            _d1(prim[3, a, ja], prim[3, a, jb], prim[3, a, jd], prim[3, a, je])
+            - 8.0 * _d1(prim[3, b, ja], prim[3, b, jb], prim[3, b, jd], prim[3, b, je])
+            + 8.0 * _d1(prim[3, d, ja], prim[3, d, jb], prim[3, d, jd], prim[3, d, je])
+            - _d1(prim[3, e, ja], prim[3, e, jb], prim[3, e, jd], prim[3, e, je])
+        )
+        m2 = mi * mi
+        uxx = uxx - 2.0 * mi * uxy + m2 * uyy - mpi * uy
+        vxx = vxx - 2.0 * mi * vxy + m2 * vyy - mpi * vy
+        Txx = Txx - 2.0 * mi * Txy + m2 * Tyy - mpi * Ty
+        uxy = uxy - mi * uyy
+        vxy = vxy - mi * vyy
+        ux = ux - mi * uy
+        vx = vx - mi * vy
     div_tx = mu * (c43 * uxx + uyy + c13 * vxy)
     div_ty = mu * (vxx + c43 * vyy + c13 * uxy)
     txx = mu * (c43 * ux - c23 * vy)
@@ -234,6 +257,48 @@ def frame_source(out, acc, q_in, accel, c_stage, c_acc, mode):
 
 
 @njit(parallel=True, **_OPTS)
+def mapping_source(out, acc, q_in, prim, iy, m, rt, i0, i1, c_stage, c_acc, mode, tau=None):
+    """Add the mapped frame's convective terms m (F)_eta + r_t (q)_eta (`dns.mapping`: F the
+    inviscid x flux, m the slope and r_t the rate of the mapping on rows i0..i1-1) of the stage
+    input q_in (primitives prim) to a stage written by rhs_stage in the same `mode` (as
+    `sponge_source`), at nodes 2..n-3, with the 4th-order central eta-derivative; with `tau`
+    (local time steps) scaled by it, as rhs_stage scales r."""
+    ny = out.shape[2]
+    k12 = 1.0 / 12.0
+    for i in prange(max(i0, 2), min(i1, out.shape[1] - 2)):
+        mi, ri = m[i], rt[i]
+        if mi == 0.0 and ri == 0.0:
+            continue
+        for j in range(2, ny - 2):
+            c = iy[j] * k12
+            ja, jb, jd, je = j - 2, j - 1, j + 1, j + 2
+            for comp in range(4):
+                dq = _d1(q_in[comp, i, ja], q_in[comp, i, jb], q_in[comp, i, jd], q_in[comp, i, je])
+                df = _d1(
+                    _x_flux(q_in, prim, comp, i, ja),
+                    _x_flux(q_in, prim, comp, i, jb),
+                    _x_flux(q_in, prim, comp, i, jd),
+                    _x_flux(q_in, prim, comp, i, je),
+                )
+                src = c * (mi * df + ri * dq)
+                if tau is not None:
+                    src *= tau[i, j]
+                _add_to_stage(out, acc, comp, i, j, src, c_stage, c_acc, mode)
+
+
+@njit(inline="always", **_OPTS)
+def _x_flux(q, prim, comp, i, j):
+    """Component comp of the inviscid x flux F = (rho u, rho u u + p, rho u v, (E + p) u)."""
+    if comp == 0:
+        return q[1, i, j]
+    if comp == 1:
+        return q[1, i, j] * prim[0, i, j] + prim[2, i, j]
+    if comp == 2:
+        return q[1, i, j] * prim[1, i, j]
+    return (q[3, i, j] + prim[2, i, j]) * prim[0, i, j]
+
+
+@njit(parallel=True, **_OPTS)
 def take_substep(q, new, d_a, first):
     """The end of a viscous sub-step of the rebalanced split: d_a = new - q (the step's first
     sub-step) or d_a += new - q, then q = new (one pass; no zeroing pass at the step's start)."""
@@ -268,7 +333,7 @@ def rebalance(c, q, q_start, d_a, dt):
 
 @njit(parallel=True, **_OPTS)
 def rhs_stage(q, prim, dy, out, q0, acc, ix, iy, sx, sy, sigx, sigy, qinf, mu, kappa,
-              c_stage, c_acc, mode, tau=None, balance=None):  # fmt: skip
+              c_stage, c_acc, mode, tau=None, balance=None, mx=None, mxx=None):  # fmt: skip
     """The right-hand side r = dq/dt of the stage state q, fused with its RK4 update.
 
     r = -(F_x + G_y) + viscous + heat conduction - sigma (q - q_inf) at nodes 2..n-3 (0 on the
@@ -287,12 +352,21 @@ def rhs_stage(q, prim, dy, out, q0, acc, ix, iy, sx, sy, sigx, sigy, qinf, mu, k
     the branch), so time-accurate runs do not read it.
     `out` must not alias q (its neighbours are still being read).  Fusing saves the pass that
     wrote r and read it back: 8 of the ~50 arrays a stage moves per cell.
+    `mx`, `mxx` (nx): the mapped frame's slope and its x-derivative for the viscous terms
+    (`_viscous_terms`; its convective terms are `mapping_source`); None compiles the
+    specialisation without them.
     """
     nx, ny = q.shape[1], q.shape[2]
     k12 = 1.0 / 12.0
     if mode != RHS_ONLY:
         _held_edges(out, q0, acc, mode)
     for i in prange(2, nx - 2):
+        if mx is None:
+            mi = 0.0
+            mpi = 0.0
+        else:
+            mi = mx[i]
+            mpi = mxx[i]
         cx = ix[i] * k12
         cxx = ix[i] * ix[i] * k12
         csx = sx[i] * k12
@@ -356,7 +430,7 @@ def rhs_stage(q, prim, dy, out, q0, acc, ix, iy, sx, sy, sigx, sigy, qinf, mu, k
             else:
                 u0, v0, div_tx, div_ty, phi, heat = _viscous_terms(
                     prim, dy, i, j, a, b, d, e, ja, jb, jd, je, cx, cxx, csx, cy, cyy, csy, mu,
-                    kappa,
+                    kappa, mi, mpi,
                 )  # fmt: skip
                 out[1, i, j] = -cx * f1 - cy * g1 + div_tx - sg * (q[1, i, j] - qinf[1])
                 out[2, i, j] = -cx * f2 - cy * g2 + div_ty - sg * (q[2, i, j] - qinf[2])
@@ -407,7 +481,7 @@ RKL_FIRST, RKL_NEXT = 0, 1
 
 @njit(parallel=True, **_OPTS)
 def viscous_stage(prim, dy, out, y0, y1, y2, l0, ix, iy, sx, sy, mu, kappa,
-                  c_mu, c_nu, c_l, c_l0, mode, src=None):  # fmt: skip
+                  c_mu, c_nu, c_l, c_l0, mode, src=None, mx=None, mxx=None):  # fmt: skip
     """One stage of RKL2 super-time-stepping (Meyer, Balsara & Aslam, JCP 257, 2014) on the
     viscous and heat-conduction terms L alone (momentum and energy; the density is unchanged),
     L evaluated on the state Y_{j-1} whose primitives and y-derivatives are prim, dy:
@@ -420,6 +494,7 @@ def viscous_stage(prim, dy, out, y0, y1, y2, l0, ix, iy, sx, sy, mu, kappa,
     it first).
     `src` (4, nx, ny), rows 1-3: a source held constant over the sub-step, L + src in place of L
     (the balance of the rebalanced split, `Solver`); None compiles the plain specialisation.
+    `mx`, `mxx`: the mapped frame's metric, as in `rhs_stage`.
     """
     nx, ny = y0.shape[1], y0.shape[2]
     k12 = 1.0 / 12.0
@@ -433,6 +508,12 @@ def viscous_stage(prim, dy, out, y0, y1, y2, l0, ix, iy, sx, sy, mu, kappa,
                 if mode == RKL_FIRST:
                     l0[m, i, j] = 0.0
     for i in prange(2, nx - 2):
+        if mx is None:
+            mi = 0.0
+            mpi = 0.0
+        else:
+            mi = mx[i]
+            mpi = mxx[i]
         cx = ix[i] * k12
         cxx = ix[i] * ix[i] * k12
         csx = sx[i] * k12
@@ -443,8 +524,9 @@ def viscous_stage(prim, dy, out, y0, y1, y2, l0, ix, iy, sx, sy, mu, kappa,
             csy = sy[j] * k12
             ja, jb, jd, je = j - _U2, j - _U1, j + _U1, j + _U2
             u0, v0, div_tx, div_ty, phi, heat = _viscous_terms(
-                prim, dy, i, j, a, b, d, e, ja, jb, jd, je, cx, cxx, csx, cy, cyy, csy, mu, kappa
-            )
+                prim, dy, i, j, a, b, d, e, ja, jb, jd, je, cx, cxx, csx, cy, cyy, csy, mu, kappa,
+                mi, mpi,
+            )  # fmt: skip
             out[1, i, j] = div_tx
             out[2, i, j] = div_ty
             out[3, i, j] = u0 * div_tx + v0 * div_ty + phi + heat

@@ -48,6 +48,7 @@ from .forces import (
     force_box,
 )
 from .gas import Gas, primitives_numpy
+from .mapping import TAPER
 
 CFL_LIMIT = 2.0  # RK4 with 4th-order central D1, summed over both directions (2.83/1.372)
 FOURIER_LIMIT = 0.52  # RK4 with the narrow 4th-order D2 (2.785/5.333)
@@ -143,7 +144,16 @@ class Solver:
         self.gust = gust  # the sponge's target carries it (`boundaries.Gust`); None: still air
         # the plate's translating frame (`bdim.PlateBody.frame`): the far field moves at -H'
         # and the fluid feels the inertial force -rho H''
-        self.moving_frame = getattr(body, "frame", "lab") == "translating"
+        self.moving_frame = getattr(body, "frame", "lab") in ("translating", "mapped")
+        # the mapped frame (`dns.mapping`): the columns x_i in [-TAPER, c + TAPER] carry the
+        # mean line's metric; rows outside never do
+        self.mapped = getattr(body, "frame", "lab") == "mapped"
+        self._map_rows = (0, 0)
+        if self.mapped:
+            reach = (grid.x >= -TAPER) & (grid.x <= body.chord + TAPER)
+            rows = np.flatnonzero(reach)
+            self._map_rows = (int(rows[0]), int(rows[-1]) + 1)
+        self._map_cache = {}
         shape = (4, grid.nx, grid.ny)
         if q is None:
             q = np.empty(shape)
@@ -359,19 +369,41 @@ class Solver:
             tau[i0:i1, j0:j1] = dt
         return dt, tau
 
+    def mapping(self, t: float):
+        """(r, r_x, r_xx, r_t) of the mapped frame on the x nodes at time t (`dns.mapping`),
+        None in the other frames or while the mapping is zero (the plate undeflected)."""
+        if not self.mapped:
+            return None
+        hit = self._map_cache.get(t)
+        if hit is None:
+            hit = self.body.mapping(self.body.kinematics(t), self.grid.x)
+            if not any(np.any(f) for f in hit):
+                hit = False
+            if len(self._map_cache) >= 4:  # the times of one step and its RKL2 halves
+                self._map_cache.pop(next(iter(self._map_cache)))
+            self._map_cache[t] = hit
+        return hit or None
+
     def _stage(self, q_in, out, dt_stage, dt_acc, mode, tau, mu, kappa, t_stage, balance=None):
         """Right-hand side of q_in at time t_stage fused with its RK4 update into out
         (kernels.rhs_stage; with a gust, the sponge's pull toward it, kernels.sponge_source;
-        `balance`: the rebalanced split's c, subtracted from the inviscid r)."""
+        `balance`: the rebalanced split's c, subtracted from the inviscid r; in the mapped
+        frame its metric terms, kernels.mapping_source and the viscous terms')."""
         g, gas = self.grid, self.gas
         if mu is None:  # the inviscid specialisation reads no y-derivatives
             K.primitives(q_in, self._prim, gas.gamma - 1.0, gas.R)
         else:
             K.primitives_dy(q_in, self._prim, self._dy, gas.gamma - 1.0, gas.R, g.iy)
+        mp = self.mapping(t_stage)
+        metric = (None, None) if mp is None or mu is None else (mp[1], mp[2])
         K.rhs_stage(
             q_in, self._prim, self._dy, out, self.q, self._acc, g.ix, g.iy, g.sx, g.sy,
             self.sigx, self.sigy, self.q_inf, mu, kappa, dt_stage, dt_acc, mode, tau, balance,
+            *metric,
         )  # fmt: skip
+        if mp is not None:
+            K.mapping_source(out, self._acc, q_in, self._prim, g.iy, mp[1], mp[3],
+                             *self._map_rows, dt_stage, dt_acc, mode, tau)  # fmt: skip
         frame = self.frame_motion(t_stage)  # the body's inputs evaluated once per stage
         src = self._target_change(t_stage, frame)
         if src is not None and src.any():
@@ -430,11 +462,11 @@ class Solver:
         pre = self._c if filtered and not strang else None
         if split:
             s = self.rkl_stage_count(0.5 * dt)
-            self._rkl2(0.5 * dt, s, bal)
+            self._rkl2(0.5 * dt, s, bal, t_mid=t + 0.25 * dt)
             # the inviscid specialisation of rhs_stage
             full = self._rk4(dt, t, None, None, None, None if bal is None else bal[0], pre)
             if strang:
-                pre = self._rkl2(0.5 * dt, s, into_q=not filtered)
+                pre = self._rkl2(0.5 * dt, s, into_q=not filtered, t_mid=t + 0.75 * dt)
         else:
             full = self._rk4(dt, t, tau, self.gas.mu, self.gas.kappa, out=pre)
         if filtered:
@@ -445,7 +477,7 @@ class Solver:
         self.apply_body(q, t + dt, full, dt)
         if bal is not None:  # the second half after the blend (so that at a steady state it
             # meets the blended state, which the balance holds in place; not the RK4 stage)
-            self._rkl2(0.5 * dt, s, bal, first_half=False)
+            self._rkl2(0.5 * dt, s, bal, first_half=False, t_mid=t + 0.75 * dt)
             K.rebalance(bal[0], q, self._start, bal[1], dt)
         if self.gust is not None or self.moving_frame:
             self._gust_edges(t + dt)
@@ -544,7 +576,8 @@ class Solver:
         if "balance" in saved:
             self._balance = (np.array(saved["balance"], dtype=np.float64), np.zeros_like(self.q))
 
-    def _rkl2(self, tau: float, s: int, balance=None, first_half: bool = True, into_q=True):
+    def _rkl2(self, tau: float, s: int, balance=None, first_half: bool = True, into_q=True,
+              t_mid=None):  # fmt: skip
         """s stages of RKL2 on the viscous terms from q over tau, into q (`into_q` False and no
         balance: left in the last stage's buffer, which is returned). The stages are not
         blended: the body acts through the blends of the inviscid RK4 stages and the step's
@@ -552,7 +585,8 @@ class Solver:
         up to 2, and relaxing the body in every sub-step both change the blend's fixed point:
         measured on a 96 x 80 grid, the mode-1 pulse then differs from the unsplit scheme's by
         6-9 % (L2); without them by 0.24 %.) `balance`: the rebalanced split's (c, d_A), c
-        added to L; `first_half`: this is the step's first viscous sub-step (it writes d_A)."""
+        added to L; `first_half`: this is the step's first viscous sub-step (it writes d_A).
+        `t_mid`: the sub-step's middle, the time of the mapped frame's metric (midpoint rule)."""
         if self._rkl is None:
             self._rkl = [np.empty_like(self.q) for _ in range(4)]
         y0, (a, b, c, l0) = self.q, self._rkl
@@ -564,7 +598,7 @@ class Solver:
             out = bufs[(j - 1) % 3]
             mode = K.RKL_FIRST if j == 1 else K.RKL_NEXT
             self._viscous_stage(prev1, out, y0, prev2, l0, (mu, nu, mu_t * tau, gamma_t * tau),
-                                mode, src)  # fmt: skip
+                                mode, src, t_mid)  # fmt: skip
             prev2, prev1 = prev1, out
         if balance is not None:  # this sub-step's increment: d_A of the step's first, or + it
             K.take_substep(y0, prev1, balance[1], first_half)
@@ -572,14 +606,18 @@ class Solver:
             y0[:] = prev1
         return prev1
 
-    def _viscous_stage(self, prev1, out, y0, prev2, l0, coef, mode, src=None) -> None:
+    def _viscous_stage(self, prev1, out, y0, prev2, l0, coef, mode, src=None,
+                       t=None) -> None:  # fmt: skip
         """One RKL2 stage (`kernels.viscous_stage`) on the state prev1: its primitives and
-        y-derivatives, then the stage with coef = (c_mu, c_nu, c_l, c_l0)."""
+        y-derivatives, then the stage with coef = (c_mu, c_nu, c_l, c_l0) (the mapped frame's
+        metric of time t, the solver's time without it)."""
         g, gas = self.grid, self.gas
         K.primitives_dy(prev1, self._prim, self._dy, gas.gamma - 1.0, gas.R, g.iy)
+        mp = self.mapping(self.t if t is None else t)
+        metric = (None, None) if mp is None else (mp[1], mp[2])
         K.viscous_stage(
             self._prim, self._dy, out, y0, prev1, prev2, l0, g.ix, g.iy, g.sx, g.sy,
-            gas.mu, gas.kappa, *coef, mode, src,
+            gas.mu, gas.kappa, *coef, mode, src, *metric,
         )  # fmt: skip
 
     # ------------------------------------------------------------------ diagnostics
@@ -611,8 +649,12 @@ class Solver:
         `forces.control_volume_forces`); their spread measures how steady the state is."""
         u, v, p, _ = primitives_numpy(self.q, self.gas)
         g = self.grid
+        mp = self.mapping(self.t)
+        metric = None if mp is None else (mp[1], mp[3])
         return [
-            control_volume_forces(g.x, g.y, self.q[0], u, v, p, self.gas.mu, self.gas.p_inf, b)
+            control_volume_forces(
+                g.x, g.y, self.q[0], u, v, p, self.gas.mu, self.gas.p_inf, b, metric
+            )
             for b in boxes
         ]
 
@@ -628,7 +670,16 @@ class Solver:
         q = self.q[:, i0:i1, j0:j1]
         x, y = g.x[i0:i1], g.y[j0:j1]
         u, v, p, _ = primitives_numpy(q, self.gas)
-        sd, sl = control_volume_forces(x, y, q[0], u, v, p, self.gas.mu, self.gas.p_inf, box)
+        mp = self.mapping(self.t)
+        metric = None
+        if mp is not None:  # the box's faces move with the mapping (`dns.mapping`)
+            if not (box[0] < -TAPER and self.body.chord + TAPER < box[1]):
+                raise ValueError(f"the mapped frame needs the box {box} beyond x in "
+                                 f"[-{TAPER}, c + {TAPER}]")  # fmt: skip
+            metric = (mp[1][i0:i1], mp[3][i0:i1])
+        sd, sl = control_volume_forces(
+            x, y, q[0], u, v, p, self.gas.mu, self.gas.p_inf, box, metric
+        )
         weight = np.ones_like(q[0])  # the fluid fraction mu0 on the sub-grid
         geo = self.body_geometry(self.t)
         if geo is not None:
@@ -655,7 +706,7 @@ class Solver:
             # and its remaining part H' dM/dt = -H' Q (Q the mass flux out through the faces)
             # goes into S_L: no difference quotient of the large frame momentum H' M.
             mass = control_volume_momentum(x, y, q[0], np.ones_like(u), u, weight, box)[0]
-            flux = control_volume_mass_flux(x, y, q[0], u, v, box)
+            flux = control_volume_mass_flux(x, y, q[0], u, v, box, metric)
             py += hd * mass
             sl -= 2.0 * hd * flux
         return sd, sl, px, py
