@@ -13,10 +13,10 @@ reynolds: 100.0
 gas: {prandtl: 0.72, gamma: 1.4}
 # BDIM: kernel half-width in cells; bdim_order 1 adds the first-moment (mu1) correction of
 # Weymouth & Yue 2011 (order 0, the zeroth-order blend, converges more slowly: README, "BDIM order").
-# frame translating: the plate's chord-mean displacement moves the frame, not the body across
-# the grid, so that a translation of a fraction of a cell carries no lift (docs/dns.md,
-# "Sub-cell consistency"); lab moves the geometry itself
-body: {thickness: 0.009, kernel_width: 2.0, pitch_axis: 0.25, bdim_order: 1, frame: translating}
+# frame mapped: the plate stays flat and still on the grid; its chord-mean displacement moves
+# the frame and the rest of its mean line maps the grid's columns, so that no part of it ever
+# moves across a cell (docs/dns.md, "Sub-cell consistency"); lab moves the geometry itself
+body: {thickness: 0.009, kernel_width: 2.0, pitch_axis: 0.25, bdim_order: 1, frame: mapped}
 
 # laptop grid of the paper's family (paper: extent 60, nx 409, ny 460, dx_min 0.001): 200 x 160
 # nodes over 30 c, dx_min 0.004 with a node on each edge (6-7 % stretching per cell), chosen

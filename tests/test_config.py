@@ -483,13 +483,13 @@ def test_the_schema_takes_its_labels_and_the_body_and_gas_blocks_from_the_librar
     assert schema["properties"]["body"]["$ref"] == "urn:flexwing:case#/$defs/body"
     assert schema["properties"]["gas"]["$ref"] == "urn:flexwing:case#/$defs/gas"
     config = load()
-    # the campaign places the plate in the translating frame; every other body key is the DNS's
+    # the campaign places the plate in the mapped frame; every other body key is the DNS's
     # default, filled in as the DNS fills it
-    assert config["body"]["frame"] == "translating"
-    dns = validate_case({"body": {"frame": "translating"}})
+    assert config["body"]["frame"] == "mapped"
+    dns = validate_case({"body": {"frame": "mapped"}})
     assert config["body"] == dns["body"]
     defaults = {k: v["default"] for k, v in BODY_SCHEMA["properties"].items()}
-    assert config["body"] == {**defaults, "frame": "translating"}
+    assert config["body"] == {**defaults, "frame": "mapped"}
     assert config["gas"] == {k: v["default"] for k, v in GAS_PROPERTIES.items()}
 
 

@@ -126,7 +126,7 @@ def _mapped_rhs(h, mapping, with_rate):
     ix, iy = np.full(nx, 1.0 / h), np.full(ny, 1.0 / h)
     sx, sy = np.zeros(nx), np.zeros(ny)
     zero = np.zeros(nx)
-    prim, dy, out = np.empty_like(q), np.zeros((2, nx, ny)), np.zeros_like(q)
+    prim, dy, out = np.empty_like(q), np.zeros((3, nx, ny)), np.zeros_like(q)
     K.primitives_dy(q, prim, dy, GAMMA - 1.0, R, iy)
     K.rhs_stage(q, prim, dy, out, out, out, ix, iy, sx, sy, zero, np.zeros(ny),
                 np.zeros(4), MU, KAPPA, 0.0, 0.0, K.RHS_ONLY, None, None, rx, rxx)  # fmt: skip

@@ -149,6 +149,53 @@ def test_held_translation_carries_no_lift_in_the_translating_frame(tmp_path):
     assert mode.attrs["cl_cv"] > 0.5 * W  # the camber lift itself (C_W ~ 1-2 on this grid)
 
 
+def _odd_fit_residual(tmp_path, frame, name):
+    """The held mode 1's C_W at W, 4 W and 8 W (0.085-0.68 of the test grid's smallest cell)
+    and the relative residual at 4 W of the law a + b W^2 through the other two."""
+    case = {**TRANSLATION_STEADY, "baseflow": {**TRANSLATION_STEADY["baseflow"],
+                                               "residual_tol": 1e-8, "t_max": 200.0}}  # fmt: skip
+    base = tmp_path / "base.nc"
+    if not base.exists():
+        from flexwing.dns.run import run_baseflow
+
+        run_baseflow({**case, "body": {"frame": frame}}, base)
+    c = []
+    for f in (1, 4, 8):
+        held = {**case, "body": {"frame": frame},
+                "inputs": {"mode1": {"kind": "constant", "value": f * W}}}  # fmt: skip
+        ds = run_steady(held, tmp_path / f"{name}_{f}.nc", initial=base)
+        c.append(ds.attrs["cl_cv"] / (f * W))
+    b = (c[2] - c[0]) / 63.0  # per (W)^2, from W and 8 W
+    return c, (c[1] - (c[0] + 15.0 * b)) / c[1]
+
+
+# the odd law's residual at 4 W: the quartic term the two-point law leaves, 720 c W^4 with
+# c W^4 ~ (b W^2)^2 / a ~ 3e-8 (b W^2 ~ -1.8e-4 of a, measured), is 2.3e-5: 1e-4 bounds it
+ODD_FIT_BOUND = 1e-4
+
+
+def test_mapped_frame_lift_is_smooth_in_the_amplitude(tmp_path):
+    """The lift is odd in W (the y -> -y mirror), so C_L / W = a + b W^2 + ...: a body whose
+    surfaces never move across the grid follows that law as the amplitude grows through a cell;
+    one that moves on the grid adds the sub-cell error's jumps. Mode 1 held at W, 4 W and 8 W
+    in the mapped frame: the law through W and 8 W predicts 4 W to ODD_FIT_BOUND (measured
+    1.9e-5). The lab and translating frames miss it (3.7e-4 and 5.3e-2, measured;
+    `test_moving_geometry_breaks_the_odd_amplitude_law`)."""
+    c, residual = _odd_fit_residual(tmp_path, "mapped", "mapped")
+    assert abs(residual) <= ODD_FIT_BOUND, (c, residual)
+    assert c[2] < c[0]  # the cubic term lowers C_W (measured: -0.7 % at 8 W)
+
+
+@pytest.mark.physics
+@pytest.mark.parametrize("frame", ["lab", "translating"])
+def test_moving_geometry_breaks_the_odd_amplitude_law(tmp_path, frame):
+    """The check above fails where the deformation moves the surfaces on the grid: the lab and
+    translating frames' residuals exceed ODD_FIT_BOUND (measured 3.7e-4 and 5.3e-2; the
+    translating frame's 8 W, 0.68 of a cell, jumps by 15 %)."""
+    c, residual = _odd_fit_residual(tmp_path, frame, frame)
+    assert abs(residual) > ODD_FIT_BOUND, (c, residual)
+
+
 def _solid_area(n, offset, grid):
     """The plate's solid area sum (1 - mu0) dA over the dual cells of the mid-chord column,
     per unit length, with the n-point cell rule, the plate plunged by `offset` (lab frame)."""
@@ -197,7 +244,7 @@ def test_campaign_grids_hold_translation_without_lift(tmp_path, overlay):
 
     config = load_campaign(*([ROOT / overlay] if overlay else []))
     case = baseflow_case(config, config["mach"][0])
-    case["body"]["frame"] = "translating"  # the converged profile keeps the lab frame for now
+    case["body"]["frame"] = "mapped"  # the converged profile keeps the lab frame for now
     base = tmp_path / "base.nc"
     run_baseflow(dict(case), base)
 

@@ -62,7 +62,16 @@ def _primitives_row(q, prim, i, gm1, inv_R):
 
 @njit(inline="always", **_OPTS)
 def _y_derivatives_row(prim, dy, i, iy):
-    """dy[0..1, i, :] = u_y, v_y of row i (4th order) at interior j."""
+    """dy[0..1, i, :] = u_y, v_y of row i (4th order) at interior j, and dy[2] = T_y where dy
+    has a third row (the mapped frame's viscous terms need T_xy)."""
+    if dy.shape[0] > 2:
+        for j in range(_U2, uint64(prim.shape[2]) - _U2):
+            dy[2, i, j] = (iy[j] * (1.0 / 12.0)) * (
+                prim[3, i, j - _U2]
+                - 8.0 * prim[3, i, j - _U1]
+                + 8.0 * prim[3, i, j + _U1]
+                - prim[3, i, j + _U2]
+            )
     for j in range(_U2, uint64(prim.shape[2]) - _U2):
         c = iy[j] * (1.0 / 12.0)
         dy[0, i, j] = c * (
@@ -154,8 +163,11 @@ def _viscous_terms(prim, dy, i, j, a, b, d, e, ja, jb, jd, je,
 
     mi, mpi: the mapped frame's slope m = r_x and its derivative m_x at row i (`dns.mapping`):
     the x-derivatives become d/dxi - m d/deta, so that u_x -> u_x - m u_y and
-    u_xx -> u_xx - 2 m u_xy + m^2 u_yy - m_x u_y (and the same for v, T). Zero leaves the
-    Cartesian terms as they are, bit for bit (the kernels pass 0.0 without a mapping)."""
+    u_xx -> u_xx - 2 m u_xy + m^2 u_yy - m_x u_y (and the same for v, T; T_y and T_xy from
+    dy[2], which the mapped frame's dy has). Zero leaves the Cartesian terms as they are, bit
+    for bit (the kernels pass 0.0 without a mapping, and LLVM drops the branch).
+    (A flag of the specialisation in place of the test on mi, mpi made the mapped kernels
+    3-4x slower: measured, cause not found.)"""
     c43 = 4.0 / 3.0
     c13 = 1.0 / 3.0
     c23 = 2.0 / 3.0
@@ -187,15 +199,8 @@ def _viscous_terms(prim, dy, i, j, a, b, d, e, ja, jb, jd, je,
     vyy = cyy * t2v + csy * t1v
     Tyy = cyy * t2T + csy * t1T
     if mi != 0.0 or mpi != 0.0:  # the mapped frame's metric (`dns.mapping`)
-        Ty = cy * t1T
-        # T_xy from T_y on the neighbouring rows (u_y, v_y come from dy; T_y is not stored)
-        cxy = cx * cy
-        Txy = cxy * (
-            _d1(prim[3, a, ja], prim[3, a, jb], prim[3, a, jd], prim[3, a, je])
-            - 8.0 * _d1(prim[3, b, ja], prim[3, b, jb], prim[3, b, jd], prim[3, b, je])
-            + 8.0 * _d1(prim[3, d, ja], prim[3, d, jb], prim[3, d, jd], prim[3, d, je])
-            - _d1(prim[3, e, ja], prim[3, e, jb], prim[3, e, jd], prim[3, e, je])
-        )
+        Ty = dy[2, i, j]  # T_y and T_xy from dy[2] (`_y_derivatives_row`)
+        Txy = cx * _d1(dy[2, a, j], dy[2, b, j], dy[2, d, j], dy[2, e, j])
         m2 = mi * mi
         uxx = uxx - 2.0 * mi * uxy + m2 * uyy - mpi * uy
         vxx = vxx - 2.0 * mi * vxy + m2 * vyy - mpi * vy
@@ -259,43 +264,62 @@ def frame_source(out, acc, q_in, accel, c_stage, c_acc, mode):
 @njit(parallel=True, **_OPTS)
 def mapping_source(out, acc, q_in, prim, iy, m, rt, i0, i1, c_stage, c_acc, mode, tau=None):
     """Add the mapped frame's convective terms m (F)_eta + r_t (q)_eta (`dns.mapping`: F the
-    inviscid x flux, m the slope and r_t the rate of the mapping on rows i0..i1-1) of the stage
-    input q_in (primitives prim) to a stage written by rhs_stage in the same `mode` (as
-    `sponge_source`), at nodes 2..n-3, with the 4th-order central eta-derivative; with `tau`
-    (local time steps) scaled by it, as rhs_stage scales r."""
-    ny = out.shape[2]
+    inviscid x flux (rho u, rho u u + p, rho u v, (E + p) u), m the slope and r_t the rate of
+    the mapping on rows i0..i1-1) of the stage input q_in (primitives prim) to a stage written
+    by rhs_stage in the same `mode` (as `sponge_source`), at nodes 2..n-3, with the 4th-order
+    central eta-derivative; with `tau` (local time steps) scaled by it, as rhs_stage scales r.
+    The components are written out (no loop over them) so that the j loop vectorises."""
+    ny = uint64(out.shape[2])
     k12 = 1.0 / 12.0
+    # `_add_to_stage`'s weights of the source in out and acc, chosen once
+    a_out, b_acc = (
+        (1.0, 0.0) if mode == RHS_ONLY else (c_acc, 0.0) if mode == RK_LAST else (c_stage, c_acc)
+    )
     for i in prange(max(i0, 2), min(i1, out.shape[1] - 2)):
         mi, ri = m[i], rt[i]
         if mi == 0.0 and ri == 0.0:
             continue
-        for j in range(2, ny - 2):
+        for j in range(_U2, ny - _U2):
+            ja, jb, jd, je = j - _U2, j - _U1, j + _U1, j + _U2
             c = iy[j] * k12
-            ja, jb, jd, je = j - 2, j - 1, j + 1, j + 2
-            for comp in range(4):
-                dq = _d1(q_in[comp, i, ja], q_in[comp, i, jb], q_in[comp, i, jd], q_in[comp, i, je])
-                df = _d1(
-                    _x_flux(q_in, prim, comp, i, ja),
-                    _x_flux(q_in, prim, comp, i, jb),
-                    _x_flux(q_in, prim, comp, i, jd),
-                    _x_flux(q_in, prim, comp, i, je),
-                )
-                src = c * (mi * df + ri * dq)
-                if tau is not None:
-                    src *= tau[i, j]
-                _add_to_stage(out, acc, comp, i, j, src, c_stage, c_acc, mode)
-
-
-@njit(inline="always", **_OPTS)
-def _x_flux(q, prim, comp, i, j):
-    """Component comp of the inviscid x flux F = (rho u, rho u u + p, rho u v, (E + p) u)."""
-    if comp == 0:
-        return q[1, i, j]
-    if comp == 1:
-        return q[1, i, j] * prim[0, i, j] + prim[2, i, j]
-    if comp == 2:
-        return q[1, i, j] * prim[1, i, j]
-    return (q[3, i, j] + prim[2, i, j]) * prim[0, i, j]
+            d0 = _d1(q_in[0, i, ja], q_in[0, i, jb], q_in[0, i, jd], q_in[0, i, je])
+            d1 = _d1(q_in[1, i, ja], q_in[1, i, jb], q_in[1, i, jd], q_in[1, i, je])
+            d2 = _d1(q_in[2, i, ja], q_in[2, i, jb], q_in[2, i, jd], q_in[2, i, je])
+            d3 = _d1(q_in[3, i, ja], q_in[3, i, jb], q_in[3, i, jd], q_in[3, i, je])
+            f1 = _d1(
+                q_in[1, i, ja] * prim[0, i, ja] + prim[2, i, ja],
+                q_in[1, i, jb] * prim[0, i, jb] + prim[2, i, jb],
+                q_in[1, i, jd] * prim[0, i, jd] + prim[2, i, jd],
+                q_in[1, i, je] * prim[0, i, je] + prim[2, i, je],
+            )
+            f2 = _d1(
+                q_in[1, i, ja] * prim[1, i, ja],
+                q_in[1, i, jb] * prim[1, i, jb],
+                q_in[1, i, jd] * prim[1, i, jd],
+                q_in[1, i, je] * prim[1, i, je],
+            )
+            f3 = _d1(
+                (q_in[3, i, ja] + prim[2, i, ja]) * prim[0, i, ja],
+                (q_in[3, i, jb] + prim[2, i, jb]) * prim[0, i, jb],
+                (q_in[3, i, jd] + prim[2, i, jd]) * prim[0, i, jd],
+                (q_in[3, i, je] + prim[2, i, je]) * prim[0, i, je],
+            )
+            s0 = c * (mi * d1 + ri * d0)  # F's density flux is rho u: its eta-derivative is d1
+            s1 = c * (mi * f1 + ri * d1)
+            s2 = c * (mi * f2 + ri * d2)
+            s3 = c * (mi * f3 + ri * d3)
+            if tau is not None:
+                tij = tau[i, j]
+                s0, s1, s2, s3 = s0 * tij, s1 * tij, s2 * tij, s3 * tij
+            out[0, i, j] += a_out * s0
+            out[1, i, j] += a_out * s1
+            out[2, i, j] += a_out * s2
+            out[3, i, j] += a_out * s3
+            if b_acc != 0.0:
+                acc[0, i, j] += b_acc * s0
+                acc[1, i, j] += b_acc * s1
+                acc[2, i, j] += b_acc * s2
+                acc[3, i, j] += b_acc * s3
 
 
 @njit(parallel=True, **_OPTS)

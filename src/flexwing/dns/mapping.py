@@ -79,11 +79,12 @@ def _shape_derivatives(kind, k, x, chord, n):
     ]
 
 
-def mean_line_mapping(x, chord, terms, taper=TAPER):
+def mean_line_mapping(x, chord, terms, taper=None):
     """(r, r_x, r_xx, r_t) on the nodes x for r(x) = sum of `terms` on the chord, continued and
     tapered beyond it. `terms` is a list of (kind, a, a_dot, k): kind "linear" for
     a (x - c/2) (with rate a_dot), kind "sine" for a (sin(k pi x / c) - m_k), m_k its
-    chord-mean (rate a_dot)."""
+    chord-mean (rate a_dot). `taper`: the taper's length, TAPER by default."""
+    taper = TAPER if taper is None else float(taper)
     x = np.asarray(x, dtype=float)
     out = [np.zeros_like(x) for _ in range(4)]
     inside = (x >= 0.0) & (x <= chord)

@@ -29,6 +29,7 @@ import functools
 import numpy as np
 
 from . import kernels as K
+from . import mapping as _mapping
 from .bdim import (
     NoBody,
     blend_apply,
@@ -48,7 +49,6 @@ from .forces import (
     force_box,
 )
 from .gas import Gas, primitives_numpy
-from .mapping import TAPER
 
 CFL_LIMIT = 2.0  # RK4 with 4th-order central D1, summed over both directions (2.83/1.372)
 FOURIER_LIMIT = 0.52  # RK4 with the narrow 4th-order D2 (2.785/5.333)
@@ -150,7 +150,7 @@ class Solver:
         self.mapped = getattr(body, "frame", "lab") == "mapped"
         self._map_rows = (0, 0)
         if self.mapped:
-            reach = (grid.x >= -TAPER) & (grid.x <= body.chord + TAPER)
+            reach = (grid.x >= -_mapping.TAPER) & (grid.x <= body.chord + _mapping.TAPER)
             rows = np.flatnonzero(reach)
             self._map_rows = (int(rows[0]), int(rows[-1]) + 1)
         self._map_cache = {}
@@ -167,7 +167,8 @@ class Solver:
         self._c = np.empty(shape)
         self._acc = np.empty(shape)
         self._prim = np.empty(shape)
-        self._dy = np.zeros((2, grid.nx, grid.ny))
+        # u_y, v_y, and T_y in the mapped frame, whose viscous terms need T_xy
+        self._dy = np.zeros((3 if self.mapped else 2, grid.nx, grid.ny))
         self._rows = np.zeros((3, grid.nx))
         self._tau = None  # local time steps (`local_time_steps`), allocated on first use
         self._start = None  # the step's start state (step-independent blend), on first use
@@ -673,9 +674,10 @@ class Solver:
         mp = self.mapping(self.t)
         metric = None
         if mp is not None:  # the box's faces move with the mapping (`dns.mapping`)
-            if not (box[0] < -TAPER and self.body.chord + TAPER < box[1]):
+            taper = _mapping.TAPER
+            if not (box[0] < -taper and self.body.chord + taper < box[1]):
                 raise ValueError(f"the mapped frame needs the box {box} beyond x in "
-                                 f"[-{TAPER}, c + {TAPER}]")  # fmt: skip
+                                 f"[-{taper}, c + {taper}]")  # fmt: skip
             metric = (mp[1][i0:i1], mp[3][i0:i1])
         sd, sl = control_volume_forces(
             x, y, q[0], u, v, p, self.gas.mu, self.gas.p_inf, box, metric
