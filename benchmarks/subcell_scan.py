@@ -63,6 +63,7 @@ LABELS = {
     "stepind": "step-independent blend",
     "cfl04": "CFL 0.4",
     "frame": "translating frame",
+    "mapped": "mapped frame",
 }
 
 

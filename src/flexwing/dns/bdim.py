@@ -38,7 +38,7 @@ import numpy as np
 from numba import njit, prange
 
 from ..labels import RIGID_INPUTS, mode_number
-from .mapping import mean_line_mapping
+from .mapping import MappingBasis
 
 PLATE, CYLINDER = 0.0, 1.0
 FRAMES = ("lab", "translating", "mapped")  # where the plate's geometry is placed (`PlateBody`)
@@ -191,19 +191,34 @@ class PlateBody:
         rates = [(k, 0.0, ca * wd - sa * alpha_dot * w) for k, w, wd in modes]
         return 0.0, ca * alpha_dot, 0.0, h_dot - Hd, rates
 
-    def mapping(self, kin: Kinematics, x):
-        """(r, r_x, r_xx, r_t) on the x nodes of the mapped frame (`dns.mapping`): the mean
-        line's vertical position -(x - x_p) sin(alpha) + cos(alpha) sum_k W_k sin(k pi x) less
-        its chord-mean (the frame's H carries that and the plunge); None in the other frames."""
+    def mapping_basis(self, x) -> MappingBasis | None:
+        """The mapped frame's terms on the nodes x (`dns.mapping.MappingBasis`: pitch's line
+        and each mode's shape less its mean), formed once; None in the other frames."""
         if self.frame != "mapped":
             return None
+        terms = [("linear", 0)] + [("sine", k) for _, k in self.modes]
+        return MappingBasis(x, self.chord, terms)
+
+    def mapping_weights(self, kin: Kinematics) -> tuple[list[float], list[float]]:
+        """The weights and rates of `mapping_basis`'s terms at one instant: the mean line's
+        vertical position -(x - x_p) sin(alpha) + cos(alpha) sum_k W_k sin(k pi x) less its
+        chord-mean (the frame's H carries that and the plunge)."""
         alpha, alpha_dot, _ = kin.get("pitch")
         ca, sa = math.cos(alpha), math.sin(alpha)
-        terms = [("linear", -sa, -ca * alpha_dot, 0)]
-        for label, k in self.modes:
+        a, a_dot = [-sa], [-ca * alpha_dot]
+        for label, _ in self.modes:
             w, wd, _ = kin.get(label)
-            terms.append(("sine", ca * w, ca * wd - sa * alpha_dot * w, k))
-        return mean_line_mapping(x, self.chord, terms)
+            a.append(ca * w)
+            a_dot.append(ca * wd - sa * alpha_dot * w)
+        return a, a_dot
+
+    def mapping(self, kin: Kinematics, x, basis: MappingBasis | None = None):
+        """(r, r_x, r_xx, r_t) on the x nodes of the mapped frame (`dns.mapping`), from
+        `basis` (`mapping_basis(x)`, formed here without it); None in the other frames."""
+        if self.frame != "mapped":
+            return None
+        basis = basis if basis is not None else self.mapping_basis(x)
+        return basis(*self.mapping_weights(kin))
 
     def _mean_line(self, s, placed):
         """n_c(s), its time derivative and slope dn_c/ds in body coordinates."""

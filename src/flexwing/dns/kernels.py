@@ -165,9 +165,7 @@ def _viscous_terms(prim, dy, i, j, a, b, d, e, ja, jb, jd, je,
     the x-derivatives become d/dxi - m d/deta, so that u_x -> u_x - m u_y and
     u_xx -> u_xx - 2 m u_xy + m^2 u_yy - m_x u_y (and the same for v, T; T_y and T_xy from
     dy[2], which the mapped frame's dy has). Zero leaves the Cartesian terms as they are, bit
-    for bit (the kernels pass 0.0 without a mapping, and LLVM drops the branch).
-    (A flag of the specialisation in place of the test on mi, mpi made the mapped kernels
-    3-4x slower: measured, cause not found.)"""
+    for bit (the kernels pass 0.0 without a mapping, and LLVM drops the branch)."""
     c43 = 4.0 / 3.0
     c13 = 1.0 / 3.0
     c23 = 2.0 / 3.0

@@ -79,25 +79,45 @@ def _shape_derivatives(kind, k, x, chord, n):
     ]
 
 
+def _term_basis(kind, k, x, chord, taper):
+    """(shape, slope, curvature) of one term on the nodes x, with the continuation beyond the
+    edges (`mean_line_mapping`): the mapping is a sum of these with time-dependent weights."""
+    out = [np.zeros_like(x) for _ in range(3)]
+    inside = (x >= 0.0) & (x <= chord)
+    for n, f in enumerate(_shape_derivatives(kind, k, x[inside], chord, 2)):
+        out[n][inside] = f
+    for edge, beyond in ((0.0, x < 0.0), (chord, x > chord)):
+        if beyond.any():
+            at = _shape_derivatives(kind, k, np.array([edge]), chord, TAYLOR_ORDER)
+            cont = _continued([float(f[0]) for f in at], x[beyond] - edge, taper)
+            for n, f in enumerate(cont):
+                out[n][beyond] = f
+    return np.stack(out)
+
+
+class MappingBasis:
+    """The terms' shapes, slopes and curvatures on fixed nodes x, formed once (`_term_basis`):
+    r, r_x, r_xx and r_t of any instant are then their sums with the terms' weights a and rates
+    a_dot, a few vector operations instead of the shapes' evaluation. `terms` is a list of
+    (kind, k) as in `mean_line_mapping`."""
+
+    def __init__(self, x, chord, terms, taper=None):
+        taper = TAPER if taper is None else float(taper)
+        x = np.asarray(x, dtype=float)
+        self.terms = [(kind, k) for kind, k in terms]
+        self.basis = np.stack([_term_basis(kind, k, x, chord, taper) for kind, k in self.terms])
+
+    def __call__(self, a, a_dot):
+        """(r, r_x, r_xx, r_t) for the weights a and rates a_dot of the terms."""
+        a = np.asarray(a, dtype=float)
+        shape, slope, curv = np.tensordot(a, self.basis, axes=(0, 0))
+        return shape, slope, curv, np.asarray(a_dot, dtype=float) @ self.basis[:, 0]
+
+
 def mean_line_mapping(x, chord, terms, taper=None):
     """(r, r_x, r_xx, r_t) on the nodes x for r(x) = sum of `terms` on the chord, continued and
     tapered beyond it. `terms` is a list of (kind, a, a_dot, k): kind "linear" for
     a (x - c/2) (with rate a_dot), kind "sine" for a (sin(k pi x / c) - m_k), m_k its
     chord-mean (rate a_dot). `taper`: the taper's length, TAPER by default."""
-    taper = TAPER if taper is None else float(taper)
-    x = np.asarray(x, dtype=float)
-    out = [np.zeros_like(x) for _ in range(4)]
-    inside = (x >= 0.0) & (x <= chord)
-    edges = [(e, side) for e, side in ((0.0, x < 0.0), (chord, x > chord)) if side.any()]
-    for kind, a, a_dot, k in terms:
-        shape = _shape_derivatives(kind, k, x[inside], chord, 2)
-        for n in range(3):
-            out[n][inside] += a * shape[n]
-        out[3][inside] += a_dot * shape[0]
-        for edge, beyond in edges:
-            at = _shape_derivatives(kind, k, np.array([edge]), chord, TAYLOR_ORDER)
-            val, d1, d2 = _continued([float(f[0]) for f in at], x[beyond] - edge, taper)
-            for n, f in enumerate((val, d1, d2)):
-                out[n][beyond] += a * f
-            out[3][beyond] += a_dot * val
-    return tuple(out)
+    basis = MappingBasis(x, chord, [(kind, k) for kind, _, _, k in terms], taper)
+    return basis([a for _, a, _, _ in terms], [ad for _, _, ad, _ in terms])

@@ -149,6 +149,7 @@ class Solver:
         # mean line's metric; rows outside never do
         self.mapped = getattr(body, "frame", "lab") == "mapped"
         self._map_rows = (0, 0)
+        self._map_basis = body.mapping_basis(grid.x) if self.mapped else None
         if self.mapped:
             reach = (grid.x >= -_mapping.TAPER) & (grid.x <= body.chord + _mapping.TAPER)
             rows = np.flatnonzero(reach)
@@ -377,7 +378,7 @@ class Solver:
             return None
         hit = self._map_cache.get(t)
         if hit is None:
-            hit = self.body.mapping(self.body.kinematics(t), self.grid.x)
+            hit = self.body.mapping(self.body.kinematics(t), self.grid.x, self._map_basis)
             if not any(np.any(f) for f in hit):
                 hit = False
             if len(self._map_cache) >= 4:  # the times of one step and its RKL2 halves
