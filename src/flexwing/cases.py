@@ -25,7 +25,7 @@ from .config import (
     tag,
 )
 from .dns.case import CaseError, validate_case
-from .maneuvers import base_frequency, low_peak_phases
+from .maneuvers import base_frequency, low_peak_phases, sine_run_length
 
 __all__ = [
     "pulse_maneuver",
@@ -82,9 +82,7 @@ def sine_t_end(config: Mapping, omega: str | float) -> float:
     """settle_time plus fit_periods whole periods after it, rounded up to an output step."""
     s = config["sine"]
     w = omega_value(config, omega)
-    period = 2 * math.pi / w
-    n_settle = math.ceil(max(s["settle_time"], s["ramp_periods"] * period) / period)
-    t = (n_settle + s["fit_periods"]) * period
+    t = sine_run_length(w, s["settle_time"], s["ramp_periods"], s["fit_periods"])
     return math.ceil(t / s["dt_output"] - 1e-9) * s["dt_output"]
 
 

@@ -24,7 +24,7 @@ import yaml
 from . import schema as _schema
 from .dns import case as _case  # noqa: F401 - registers the case schema the config refers to
 from .labels import mode_label, tag
-from .maneuvers import base_frequency
+from .maneuvers import MAX_HARMONIC, MAX_RUN_TIME, base_frequency, sine_run_length
 
 __all__ = [
     "ConfigError",
@@ -253,11 +253,26 @@ def check_config(config: Mapping) -> list[str]:
     s = config["sine"]
     if s["amplitude"] == 0:
         raise ConfigError("sine.amplitude", "must be non-zero")
+    runs = s["omega"]  # the frequencies whose periods set the runs' lengths
     if s["excitation"] == "multisine":
         try:
-            base_frequency(s["omega"])
+            w0 = base_frequency(s["omega"])
         except ValueError as err:
             raise ConfigError("sine.omega", f"sine.excitation multisine: {err}") from None
+        if max(s["omega"]) / w0 > MAX_HARMONIC:
+            raise ConfigError(
+                "sine.omega", f"sine.excitation multisine: the highest frequency is "
+                f"{max(s['omega']) / w0:.3g} times the base frequency {w0:g} "
+                f"(at most {MAX_HARMONIC})"
+            )  # fmt: skip
+        runs = [w0]
+    for w in runs:
+        length = sine_run_length(w, s["settle_time"], s["ramp_periods"], s["fit_periods"])
+        if length > MAX_RUN_TIME:
+            raise ConfigError(
+                "sine.omega", f"a run at omega {w:g} lasts {length:.4g} c/U (whole periods after "
+                f"settle_time and the ramp); at most {MAX_RUN_TIME:g}"
+            )  # fmt: skip
 
     for name, man in config["maneuvers"].items():
         key = f"maneuvers.{name}"

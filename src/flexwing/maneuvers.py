@@ -392,6 +392,23 @@ def _low_peak_phases(omegas: tuple[float, ...], candidates: int) -> tuple[float,
     return tuple(float(x) for x in best)
 
 
+MAX_RUN_TIME = 2000.0
+"""The longest sine or multisine run a campaign may ask for (c/U): about 4 h of DNS on the
+default grid. Longer ones are refused before any job starts (`config.check_config`)."""
+
+MAX_HARMONIC = 1024
+"""The largest ratio of a multisine's highest frequency to its base frequency: the phase search
+samples 64 points per shortest period over one base period (`low_peak_phases`)."""
+
+
+def sine_run_length(omega: float, settle_time: float, ramp_periods: float, fit_periods: int):
+    """The run of a sine (or multisine of base frequency) omega: whole periods covering the
+    settling time and the ramp, then fit_periods more (c/U; before rounding to an output step)."""
+    period = 2.0 * math.pi / float(omega)
+    n_settle = math.ceil(max(settle_time, ramp_periods * period) / period)
+    return (n_settle + fit_periods) * period
+
+
 def base_frequency(omegas, max_ratio: int = 64) -> float:
     """The largest omega0 of which every frequency is an integer multiple (to 1e-9 relative).
 
