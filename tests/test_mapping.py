@@ -197,6 +197,7 @@ def test_mapping_is_the_mean_line_less_its_mean_and_smooth_at_the_edges():
     ca, sa = math.cos(a), math.sin(a)
     y = -(x - body.pitch_axis) * sa + ca * (w * np.sin(np.pi * x) - 0.5 * w * np.sin(3 * np.pi * x))
     H = body.frame_motion(kin)[0]
+    # the same sums in another order: round-off of the largest term, |W| (k pi)^0 ~ 0.1
     assert np.allclose(r, y - H, rtol=0.0, atol=8 * np.finfo(float).eps)
     assert abs(np.trapezoid(r, x)) < 1e-6 * w  # zero chord-mean (the trapezoid's ds^2 error)
     for edge in (0.0, 1.0):  # one-sided values 2e-9 apart: they differ by O(2e-9) slopes
@@ -206,16 +207,25 @@ def test_mapping_is_the_mean_line_less_its_mean_and_smooth_at_the_edges():
     for f in far:
         assert np.all(f == 0.0)
     xs = np.linspace(-0.3, 1.3, 321)
-    dx = 1e-4
-    r0 = [body.mapping(kin, xs + m * dx)[0] for m in (-2, -1, 1, 2)]
-    d1 = (r0[0] - 8 * r0[1] + 8 * r0[2] - r0[3]) / (12 * dx)
+    eps = np.finfo(float).eps
+
+    def d4(f, h):  # fourth-order central difference of f(offset) with step h
+        v = [f(m * h) for m in (-2, -1, 1, 2)]
+        return (v[0] - 8 * v[1] + 8 * v[2] - v[3]) / (12 * h)
+
+    def check(f, exact, h):
+        # bound: the difference between steps h and 2 h (16x the O(h^4) error at h; the taper's
+        # jumps of higher derivatives make it O(h^3) near the edges, still inside this) plus the
+        # quotient's round-off, 30 eps max|f| / h
+        fine, coarse = d4(f, h), d4(f, 2 * h)
+        scale = max(np.max(np.abs(f(m * h))) for m in (-2, 2))
+        tol = np.abs(fine - coarse) + 30 * eps * scale / h
+        assert np.all(np.abs(fine - exact) <= tol)
+
     _, rx, rxx, rt = body.mapping(kin, xs)
-    assert np.allclose(d1, rx, rtol=0.0, atol=1e-8)
-    r1 = [body.mapping(kin, xs + m * dx)[1] for m in (-2, -1, 1, 2)]
-    assert np.allclose((r1[0] - 8 * r1[1] + 8 * r1[2] - r1[3]) / (12 * dx), rxx, atol=1e-6)
-    dt = 1e-4
-    rr = [body.mapping(body.kinematics(m * dt), xs)[0] for m in (-2, -1, 1, 2)]
-    assert np.allclose((rr[0] - 8 * rr[1] + 8 * rr[2] - rr[3]) / (12 * dt), rt, atol=1e-8)
+    check(lambda o: body.mapping(kin, xs + o)[0], rx, 1e-3)
+    check(lambda o: body.mapping(kin, xs + o)[1], rxx, 1e-3)
+    check(lambda o: body.mapping(body.kinematics(o), xs)[0], rt, 1e-3)
 
 
 def test_mapped_frame_places_the_flat_plate_with_the_mapping_rate():
@@ -231,8 +241,10 @@ def test_mapped_frame_places_the_flat_plate_with_the_mapping_rate():
     assert np.array_equal(d, d0)
     inside = (X > 0) & (X < 1)
     rt = body.mapping(body.kinematics(0.0), X[:, 0])[3]
-    assert np.allclose(vb[inside], np.broadcast_to(rt[:, None], X.shape)[inside], atol=1e-15)
+    # the same rates summed in another order: a few eps of the largest rate (0.3)
+    eps = np.finfo(float).eps
+    assert np.allclose(vb[inside], np.broadcast_to(rt[:, None], X.shape)[inside], atol=8 * eps)
     # the horizontal velocity is pitch's rotation about the axis, alpha_dot cos(alpha) y
-    assert np.allclose(ub, 0.1 * math.cos(0.02) * Y, atol=1e-15)
+    assert np.allclose(ub, 0.1 * math.cos(0.02) * Y, rtol=4 * eps, atol=0.0)
     geo = body.params(body.kinematics(0.0))  # the packed geometry: the same placement
     assert geo[4] == 0.0 and geo[6] == 0.0 and geo[10] == 0.0
