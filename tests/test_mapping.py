@@ -199,10 +199,19 @@ def test_mapping_is_the_mean_line_less_its_mean_and_smooth_at_the_edges():
     H = body.frame_motion(kin)[0]
     # the same sums in another order: round-off of the largest term, |W| (k pi)^0 ~ 0.1
     assert np.allclose(r, y - H, rtol=0.0, atol=8 * np.finfo(float).eps)
-    assert abs(np.trapezoid(r, x)) < 1e-6 * w  # zero chord-mean (the trapezoid's ds^2 error)
-    for edge in (0.0, 1.0):  # one-sided values 2e-9 apart: they differ by O(2e-9) slopes
-        for f in body.mapping(kin, np.array([edge - 1e-9, edge + 1e-9]))[:3]:
-            assert abs(f[0] - f[1]) < 1e-6 * (1 + abs(f[0])), (edge, f)
+    # zero chord-mean, to the trapezoid's error ds^2 / 12 max|r''| plus the sum's round-off
+    ds = x[1] - x[0]
+    bound = ds**2 / 12 * np.max(np.abs(rxx)) + x.size * np.finfo(float).eps * np.max(np.abs(r))
+    assert abs(np.trapezoid(r, x)) <= bound
+    for edge in (0.0, 1.0):
+        # r, r_x, r_xx continuous: their step across the edge (nodes 2e-9 apart) is no larger
+        # than a smooth step of the same length just inside (10x, for the slope's variation)
+        # plus round-off; a jump, as a C1 taper's in r_xx, is orders above it
+        across = body.mapping(kin, np.array([edge - 1e-9, edge + 1e-9]))[:3]
+        inside = body.mapping(kin, np.array([0.5, 0.5 + 2e-9]) + (edge - 0.5) * (1 - 4e-9))[:3]
+        for f, g in zip(across, inside, strict=True):
+            tol = 10 * abs(g[1] - g[0]) + 16 * np.finfo(float).eps * (1 + abs(f[0]))
+            assert abs(f[0] - f[1]) <= tol, (edge, f, g)
     far = body.mapping(kin, np.array([-TAPER - 1e-12, 1.0 + TAPER + 1e-12, -3.0, 5.0]))
     for f in far:
         assert np.all(f == 0.0)
