@@ -5,7 +5,9 @@ held shape's lift does not change when the whole shape is translated. With the g
 across the grid (body frame `lab`), a translation of a fraction of a cell changes how the
 kernel samples the surfaces and carries lift (0.2-0.3 per unit displacement on the default
 grid); the translating frame (`translating`) places the plate less its chord-mean displacement
-on the grid and carries that displacement in the far field and the inertial force.
+on the grid and carries that displacement in the far field and the inertial force; the mapped
+frame (`mapped`, the campaign's) also maps the grid's columns with the rest of the mean line,
+so that the plate stays flat and still on the grid (`tests/test_mapping.py` checks its kernels).
 """
 
 from __future__ import annotations
@@ -232,7 +234,8 @@ def test_cell_averaged_kernel_holds_the_plate_area_at_any_sub_cell_offset(fracti
 @pytest.mark.physics
 @pytest.mark.parametrize("overlay", [None, "config/converged.yaml"], ids=["default", "converged"])
 def test_campaign_grids_hold_translation_without_lift(tmp_path, overlay):
-    """The campaign's grid and body (the default and the converged profile's): a held plunge of
+    """The campaign's grid and body in the mapped frame (the default and the converged profile's
+    grid): a held plunge of
     the pulse's amplitude (0.43 and 0.84 of the smallest cell) carries the base flow's lift
     (round-off; target 0.01 per unit h, the lab frame gives 0.34 and 0.056), and modes 1 and 3
     held at W keep their lift to 1e-9 when translated by their mean (target 0.5 % and 0.3 %;
