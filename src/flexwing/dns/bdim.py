@@ -183,9 +183,8 @@ class PlateBody:
         modes = [(k, *kin.get(label)[:2]) for label, k in self.modes]
         if self.frame == "lab":
             return alpha, alpha_dot, h, h_dot, modes
-        _, Hd, _ = self.frame_motion(kin)
+        H, Hd, _ = self.frame_motion(kin)
         if self.frame == "translating":
-            H = self.frame_motion(kin)[0]
             return alpha, alpha_dot, h - H, h_dot - Hd, modes
         ca, sa = math.cos(alpha), math.sin(alpha)
         rates = [(k, 0.0, ca * wd - sa * alpha_dot * w) for k, w, wd in modes]

@@ -68,7 +68,7 @@ def _continued(taylor, s, taper):
 
 
 def _shape_derivatives(kind, k, x, chord, n):
-    """A term's chord shape and its first n x-derivatives at x (`mean_line_mapping`)."""
+    """A term's chord shape and its first n x-derivatives at x (`MappingBasis`)."""
     if kind == "linear":
         return ([x - 0.5 * chord, np.ones_like(x)] + [np.zeros_like(x)] * n)[: n + 1]
     kp = k * math.pi / chord
@@ -81,7 +81,7 @@ def _shape_derivatives(kind, k, x, chord, n):
 
 def _term_basis(kind, k, x, chord, taper):
     """(shape, slope, curvature) of one term on the nodes x, with the continuation beyond the
-    edges (`mean_line_mapping`): the mapping is a sum of these with time-dependent weights."""
+    edges (`MappingBasis`): the mapping is a sum of these with time-dependent weights."""
     out = [np.zeros_like(x) for _ in range(3)]
     inside = (x >= 0.0) & (x <= chord)
     for n, f in enumerate(_shape_derivatives(kind, k, x[inside], chord, 2)):
@@ -99,7 +99,8 @@ class MappingBasis:
     """The terms' shapes, slopes and curvatures on fixed nodes x, formed once (`_term_basis`):
     r, r_x, r_xx and r_t of any instant are then their sums with the terms' weights a and rates
     a_dot, a few vector operations instead of the shapes' evaluation. `terms` is a list of
-    (kind, k) as in `mean_line_mapping`."""
+    (kind, k): kind "linear" for the shape x - c/2, kind "sine" for sin(k pi x / c) - m_k, m_k
+    its chord-mean."""
 
     def __init__(self, x, chord, terms, taper=None):
         taper = TAPER if taper is None else float(taper)
@@ -112,12 +113,3 @@ class MappingBasis:
         a = np.asarray(a, dtype=float)
         shape, slope, curv = np.tensordot(a, self.basis, axes=(0, 0))
         return shape, slope, curv, np.asarray(a_dot, dtype=float) @ self.basis[:, 0]
-
-
-def mean_line_mapping(x, chord, terms, taper=None):
-    """(r, r_x, r_xx, r_t) on the nodes x for r(x) = sum of `terms` on the chord, continued and
-    tapered beyond it. `terms` is a list of (kind, a, a_dot, k): kind "linear" for
-    a (x - c/2) (with rate a_dot), kind "sine" for a (sin(k pi x / c) - m_k), m_k its
-    chord-mean (rate a_dot). `taper`: the taper's length, TAPER by default."""
-    basis = MappingBasis(x, chord, [(kind, k) for kind, _, _, k in terms], taper)
-    return basis([a for _, a, _, _ in terms], [ad for _, _, ad, _ in terms])
