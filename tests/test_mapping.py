@@ -148,7 +148,9 @@ def test_mapped_kernels_give_the_navier_stokes_right_hand_side_at_fourth_order(w
     """The mapped right-hand side against the exact one of a smooth field (all four equations,
     a mapping of modes 1, 2 and pitch, W = 0.05 so that the metric terms are 5-15 % of the
     Cartesian ones): the largest error relative to the right-hand side's scale falls by more
-    than 2^3 x 1.25 = 10 when h halves, and is below 1e-4 on the finer grid. The bound is
+    than 2^3 x 1.25 = 10 when h halves, and is below 1e-4 on the finer grid, i.e. below 1e-3 of
+    the metric terms themselves (the requirement: the mapping's terms right to 0.1 % at a
+    resolution of 30 nodes per chord, which a wrong coefficient in any of them fails). The bound is
     third order, not the stencils' fourth: the worst node is where the taper ends, whose fifth
     derivative jumps there, and the second-derivative stencil across that jump errs by
     O(h^3) (measured ratios 14.6 and 12.3 from h = 0.02 to 0.005). Seen failing with the
