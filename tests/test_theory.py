@@ -89,3 +89,17 @@ def test_theodorsen_lift_limits_and_a_tabulated_value():
     assert abs(got - (np.pi / 2 + 2 * np.pi * G - 2j * np.pi * F)) <= 2 * np.pi * 5e-5 * 2**0.5
     with pytest.raises(ValueError, match="plunge"):
         theodorsen_lift("mode1", [1.0])
+
+
+def test_sears_function_at_its_limits():
+    """References: S(k) -> 1 as k -> 0 (the quasi-steady gust, error O(k log k)); referred to
+    the leading edge, S(k) e^{-ik} -> e^{-i pi/4} / sqrt(2 pi k) for large k (the lift lags
+    the gust's arrival by an eighth of a period; Bessel and Hankel asymptotics, relative error
+    1/(8k) from the next term); and the gust-to-plunge ratio tends to 1 as omega -> 0."""
+    from flexwing.theory import gust_over_plunge, sears
+
+    assert abs(sears(1e-4) - 1) < 1e-3
+    for k in (50.0, 200.0):
+        asym = np.exp(-1j * np.pi / 4) / np.sqrt(2 * np.pi * k)
+        assert abs(sears(k) * np.exp(-1j * k) / asym - 1) < 0.13 / k
+    assert abs(gust_over_plunge(1e-4) - 1) < 1e-3

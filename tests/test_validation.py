@@ -7,6 +7,7 @@ phases and errors have known values.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
 from typing import ClassVar
@@ -524,6 +525,44 @@ def test_rigid_checks_pass_on_theodorsens_lift_and_fail_without_its_lag(theodors
     assert not bad.loc[("theodorsen_magnitude", "plunge"), "pass"]
     assert not bad.loc[("theodorsen_magnitude", "pitch"), "pass"]
     assert not bad.loc[("theodorsen_phase_deg", "pitch"), "pass"]
+
+
+def test_incidence_equivalence_carries_the_drag_of_the_tilted_stream(theodorsen_models):
+    """Reference: a plunge rate is the plate in a stream tilted by -h_dot / U, whose normal
+    force is L - D h_dot / U, so a viscous plate's plunge C_Wdot is -(C_L_alpha + C_D). A
+    plunge model with that C_Wdot (C_D = 0.375, the default grid's base-flow drag) passes
+    given the drag and fails without it (the ratio is then 1 + C_D / C_L_alpha = 1.06)."""
+    cd = 0.375
+    pitch = theodorsen_models["pitch"]
+    plunge = dataclasses.replace(theodorsen_models["plunge"],
+                                 C_Wdot=-(pitch.C_W + cd))  # fmt: skip
+    models = {"pitch": pitch, "plunge": plunge}
+    key = ("incidence_equivalence", "plunge/pitch")
+    good = validation.rigid_checks(models, drag=cd).set_index(["check", "input"])
+    assert good.loc[key, "value"] == pytest.approx(1.0, rel=1e-12) and good.loc[key, "pass"]
+    bad = validation.rigid_checks(models).set_index(["check", "input"])
+    assert bad.loc[key, "value"] == pytest.approx(1 + cd / pitch.C_W, rel=1e-12)
+    assert not bad.loc[key, "pass"]
+
+
+def test_sears_corrected_plunge_of_theodorsens_plate_is_the_gusts_lift(theodorsen_models):
+    """Reference: for Theodorsen's own plunge model (the 4-state C(k), within 0.1 % of the
+    exact one) the Sears-corrected prediction of a 6 c 1 - cos gust is the inviscid gust's
+    lift 2 pi S(k) v, to the fit's level (0.5 %); the plain equivalent h_dot = -v_g is off by
+    what theory puts between the two, 14 % for this gust (``theory_nrmse``), so a 10 %
+    acceptance on it could not be met by any correct DNS."""
+    import math
+
+    from flexwing.dns.boundaries import Gust
+    from flexwing.theory import sears
+
+    t = np.arange(0.0, 20.0, 0.01)
+    v = Gust(0.01, 6.0, -3.0).v(0.5, t)
+    gust = validation._filtered(t, v, lambda w: 2 * math.pi * sears(w / 2), 2 * math.pi)
+    got = validation.gust_plunge_equivalence(t, gust, v, theodorsen_models["plunge"])
+    assert got["nrmse_sears"] < 5e-3
+    assert got["theory_nrmse"] == pytest.approx(got["nrmse"], rel=0.02)
+    assert 0.12 < got["theory_nrmse"] < 0.16
 
 
 def test_gust_plunge_equivalence_of_a_quasi_steady_plate():

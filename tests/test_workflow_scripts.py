@@ -406,15 +406,23 @@ def test_control_amplitude_script_tables_every_amplitude(tmp_path):
 
 
 def test_rigid_checks_script_tables_every_mach(tmp_path, theodorsen_models):
-    """Theodorsen's own pitch and plunge models at M = 0.2, saved and read back: one table
-    with the Mach number, every check passing (the library's reference case)."""
+    """Theodorsen's own pitch and plunge models at M = 0.2, the plunge's C_Wdot carrying a
+    base-flow drag of 0.375 (-(C_L_alpha + C_D), validation.rigid_checks), saved and read back
+    with a base flow of that drag: one table with the Mach number, every check passing (the
+    equivalence fails by 6 % if the script does not read the drag)."""
+    import dataclasses
+
+    cd, models = 0.375, dict(theodorsen_models)
+    models["plunge"] = dataclasses.replace(models["plunge"], C_Wdot=-(models["pitch"].C_W + cd))
     paths = []
-    for label, m in theodorsen_models.items():
+    for label, m in models.items():
         paths.append(str(tmp_path / f"{label}.nc"))
         rom.save_model(m, paths[-1])
+    base = tmp_path / "baseflow.nc"
+    xr.Dataset(attrs={"mach": 0.2, "cd": cd}).to_netcdf(base)
     out = Files(table=str(tmp_path / "rigid.csv"))
     script("rigid_checks").main(mock(tmp_path, output=out, params={"pitch_axis": 0.25},
-                                     models=paths))  # fmt: skip
+                                     models=paths, baseflows=[str(base)]))  # fmt: skip
     table = pd.read_csv(tmp_path / "rigid.csv")
     assert set(table["mach"]) == {0.2} and table["pass"].all() and len(table) == 6
 
@@ -475,5 +483,9 @@ def test_gust_plunge_script_compares_the_gust_with_the_plunge_model(tmp_path, th
     assert row["nrmse"] <= nrmse_bound
     assert row["peak_ratio"] == pytest.approx(1.0, abs=peak_bound)
     assert row["t_peak_dns"] == pytest.approx(row["t_peak_plunge"], abs=dt)
+    # the Sears-corrected prediction departs from this record by what theory puts between a
+    # gust and its plain plunge equivalent (the record is the latter), and is judged on it
+    assert row["nrmse_sears"] == pytest.approx(row["theory_nrmse"], rel=0.1)
+    assert row["pass"] == (row["nrmse_sears"] <= row["tolerance_sears"])
     # the record is the gust's: its velocity at mid-chord, as the script reads it
     assert np.array_equal(Gust(**gust).v(0.5, t) > 0, (t > 3.5) & (t < 9.5))

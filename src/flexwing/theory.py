@@ -13,7 +13,13 @@ import numpy as np
 
 from .labels import mode_number
 
-__all__ = ["piston_theory_D_wdot", "theodorsen", "theodorsen_lift"]
+__all__ = [
+    "gust_over_plunge",
+    "piston_theory_D_wdot",
+    "sears",
+    "theodorsen",
+    "theodorsen_lift",
+]
 
 
 def piston_theory_D_wdot(label: str, mach: float) -> float:
@@ -67,3 +73,28 @@ def theodorsen_lift(label: str, omega, pitch_axis: float = 0.25) -> np.ndarray:
             + 2 * math.pi * C * (1.0 + 0.5 * (0.5 - a) * s)
         )
     raise ValueError(f"Theodorsen's lift is for 'plunge' or 'pitch', got {label!r}")
+
+
+def sears(k) -> np.ndarray:
+    """Sears's function S(k) = [J0(k) - i J1(k)] C(k) + i J1(k) (Sears 1941; Fung, *An
+    Introduction to the Theory of Aeroelasticity*, 6.9): the lift of a frozen sinusoidal gust
+    over its quasi-steady 2 pi v, the gust's velocity v = e^{i omega t} taken at mid-chord,
+    k = omega b / U > 0."""
+    from scipy.special import j0, j1
+
+    k = np.asarray(k, dtype=float)
+    return (j0(k) - 1j * j1(k)) * theodorsen(k) + 1j * j1(k)
+
+
+def gust_over_plunge(omega) -> np.ndarray:
+    """Inviscid incompressible ratio of a frozen gust's lift to the lift of the plunge that
+    gives the same relative normal velocity at mid-chord, h_dot = -v (c = 1, time in c/U):
+
+        2 pi S(k) / (2 pi C(k) + (pi/2) i omega),     k = omega / 2,
+
+    the plunge's lift per unit v being -theodorsen_lift("plunge") / (i omega). It tends to 1 as
+    omega -> 0 (both are the quasi-steady incidence) and differs by the gust's variation over
+    the chord (Sears against Theodorsen) and by the plunge's added mass."""
+    w = np.asarray(omega, dtype=float)
+    k = w / 2.0
+    return 2 * math.pi * sears(k) / (2 * math.pi * theodorsen(k) + (math.pi / 2) * 1j * w)

@@ -33,7 +33,7 @@ from .labels import mode_number
 from .lti import wrap_degrees
 from .maneuvers import base_frequency, maneuver_from_dict
 from .provenance import provenance_attrs
-from .theory import piston_theory_D_wdot, theodorsen_lift
+from .theory import gust_over_plunge, piston_theory_D_wdot, sears, theodorsen_lift
 
 __all__ = [
     "fit_window",
@@ -51,7 +51,9 @@ __all__ = [
     "mixed_order_extrapolation",
     "mach_sweep_table",
     "mach_checks",
+    "GUST_PLUNGE_NRMSE",
     "gust_plunge_equivalence",
+    "sears_equivalent_rate",
     "rigid_checks",
     "MACH_TOLERANCES",
     "RIGID_TOLERANCES",
@@ -536,13 +538,19 @@ def _normalised(model, label: str, omega, pitch_axis: float) -> tuple[np.ndarray
     return H / model.C_W, T / (2.0 * math.pi)
 
 
-def rigid_checks(models: Mapping[str, object], pitch_axis: float = 0.25, omega=RIGID_OMEGAS):
-    """Checks of the rigid inputs' models (issue 21): ``check``, ``input``, ``value``,
-    ``reference``, ``tolerance``, ``pass``, one row each, for the models given (plunge and/or
-    pitch, `PulseModel`; pitch about x = pitch_axis chords).
+def rigid_checks(
+    models: Mapping[str, object], pitch_axis: float = 0.25, omega=RIGID_OMEGAS, drag: float = 0.0
+):
+    """Checks of the rigid inputs' models: ``check``, ``input``, ``value``, ``reference``,
+    ``tolerance``, ``pass``, one row each, for the models given (plunge and/or pitch,
+    `PulseModel`; pitch about x = pitch_axis chords).
 
     - plunge_translation: |C_W| / |C_Wdot| of plunge, against 0;
-    - incidence_equivalence (both given): plunge C_Wdot / (-pitch C_W), against 1;
+    - incidence_equivalence (both given): plunge C_Wdot / -(pitch C_W + C_D), against 1. A
+      plunge rate h_dot is the plate at rest in a free stream tilted by -h_dot / U (Galilean
+      invariance), and the force normal to the undisturbed stream is then L - D h_dot / U: the
+      base flow's drag ``drag`` (C_D at zero incidence) tilts with the stream, so the lift per
+      unit h_dot is -(C_L_alpha + C_D), where a held incidence (pitch) gives C_L_alpha;
     - theodorsen_magnitude / theodorsen_phase_deg: the model's lift over its quasi-steady part
       against Theodorsen's over his (`_normalised`), largest magnitude ratio error and phase
       difference over ``omega``; the lift slopes themselves differ (viscous, compressible).
@@ -557,7 +565,7 @@ def rigid_checks(models: Mapping[str, object], pitch_axis: float = 0.25, omega=R
         rows.append(("plunge_translation", "plunge", v, 0.0, tol["plunge_translation"],
                      v <= tol["plunge_translation"]))  # fmt: skip
     if "plunge" in models and "pitch" in models:
-        v = models["plunge"].C_Wdot / -models["pitch"].C_W
+        v = models["plunge"].C_Wdot / -(models["pitch"].C_W + drag)
         t = tol["incidence_equivalence"]
         rows.append(("incidence_equivalence", "plunge/pitch", v, 1.0, t, abs(v - 1) <= t))
     for label in ("plunge", "pitch"):
@@ -576,31 +584,80 @@ def rigid_checks(models: Mapping[str, object], pitch_axis: float = 0.25, omega=R
     return out
 
 
+# the gust's lift against the Sears-corrected plunge prediction: NRMSE (Brunton's e)
+GUST_PLUNGE_NRMSE = 0.10
+
+
+def _filtered(t, x, response, dc: float, pad: int = 8) -> np.ndarray:
+    """F^-1[response(omega) F[x]] for x sampled uniformly at t and zero at both ends, by FFT on
+    a record zero-padded to ``pad`` times its length (the aerodynamic responses tend to their
+    quasi-steady value ``dc`` as omega -> 0 through a slow tail that needs room before it
+    wraps round)."""
+    t = np.asarray(t, dtype=float)
+    dt = t[1] - t[0]
+    if not np.allclose(np.diff(t), dt, rtol=1e-6, atol=0.0):
+        raise ValueError("the gust's record must be sampled uniformly in time")
+    n = t.size
+    N = 1 << int(math.ceil(math.log2(pad * n)))
+    w = 2.0 * math.pi * np.fft.rfftfreq(N, dt)
+    H = np.full(w.size, dc, dtype=complex)
+    H[1:] = response(w[1:])
+    return np.fft.irfft(H * np.fft.rfft(np.asarray(x, dtype=float), N), N)[:n]
+
+
+def sears_equivalent_rate(t, v_mid) -> np.ndarray:
+    """The plunge rate whose lift, in inviscid theory, is that of the frozen gust whose
+    velocity at mid-chord is ``v_mid`` (sampled uniformly at ``t``):
+    h_dot = -F^-1[gust_over_plunge(omega) F[v_mid]]."""
+    return -_filtered(t, v_mid, gust_over_plunge, 1.0)
+
+
+def _plunge_prediction(plunge, t, h_dot) -> np.ndarray:
+    h = cumulative_trapezoid(h_dot, t, initial=0.0)
+    return rom.simulate(plunge, t, (h, h_dot, np.gradient(h_dot, t)))
+
+
 def gust_plunge_equivalence(t, cl_gust, v_gust, plunge) -> dict:
-    """The gust's lift against the plunge-equivalent response (issue 21): a vertical gust v_g
-    seen by the plate is, to first order, a plunge at h_dot = -v_g (the same relative normal
-    velocity), so the plunge model driven by h_dot(t) = -v_g(t) at the plate (``v_gust``,
-    sampled at ``t``) predicts the gust's lift. They differ by the gust's variation over the
-    chord (Kussner against Wagner) and by the plunge's added mass. The model's C_W (the lift of
-    a held displacement: zero where the flow is translation-invariant, not quite on a stretched
-    grid, `rigid_checks`) is dropped: the gust displaces nothing, only the relative velocity is
-    equivalent. Returns ``nrmse`` (Brunton's e of the prediction against ``cl_gust``),
-    ``peak_ratio`` (the prediction's extreme over the gust's), the two peak times and the
-    prediction ``cl_plunge``."""
+    """The gust's lift against the plunge model. A vertical gust v_g is, in its relative
+    normal velocity at mid-chord, the plunge h_dot = -v_g (``v_gust``, sampled at ``t``); the
+    two lifts share their quasi-steady part, drag's tilt included (`rigid_checks`), and differ
+    by the gust's variation over the chord (Sears against Theodorsen) and by the plunge's added
+    mass. Two predictions from the plunge model, its C_W dropped (the gust displaces nothing):
+
+    - the plain equivalent, driven by h_dot = -v_g: ``nrmse``, ``peak_ratio`` (its extreme
+      over the gust's), ``t_peak_dns``, ``t_peak_plunge``; beside them ``theory_nrmse``, how far
+      apart inviscid theory puts the gust's lift and this prediction for the same gust (the
+      plain equivalent's error is of that size by construction, not a defect of either DNS);
+    - the Sears-corrected one, driven by `sears_equivalent_rate`: inviscid theory's ratio of
+      the two lifts carried over to the DNS's plunge, ``nrmse_sears`` and ``peak_ratio_sears``;
+      what stays is the DNS's own departure from that ratio (viscous, compressible, grid).
+
+    Also ``cl_plunge`` and ``cl_sears``, the two predictions.
+    """
     plunge = dataclasses.replace(plunge, C_W=0.0)
     t = np.asarray(t, dtype=float)
     cl = np.asarray(cl_gust, dtype=float)
-    h_dot = -np.asarray(v_gust, dtype=float)
-    h = cumulative_trapezoid(h_dot, t, initial=0.0)
-    h_ddot = np.gradient(h_dot, t)
-    cl_eq = rom.simulate(plunge, t, (h, h_dot, h_ddot))
+    v = np.asarray(v_gust, dtype=float)
+    cl_eq = _plunge_prediction(plunge, t, -v)
+    h_dot_sears = sears_equivalent_rate(t, v)
+    cl_s = _plunge_prediction(plunge, t, h_dot_sears)
+    # theory against theory: the gust's lift is 2 pi C_L(Sears) and the plain equivalent's
+    # Theodorsen's, both for the same v at mid-chord (the quasi-steady 2 pi in each)
+    theory_gust = _filtered(t, v, lambda w: 2 * math.pi * sears(w / 2), 2 * math.pi)
+    theory_plain = _filtered(t, v, lambda w: -theodorsen_lift("plunge", w) / (1j * w),
+                             2 * math.pi)  # fmt: skip
     i, k = int(np.argmax(np.abs(cl))), int(np.argmax(np.abs(cl_eq)))
+    j = int(np.argmax(np.abs(cl_s)))
     return {
         "nrmse": rom.relative_l2_error(cl, cl_eq),
         "peak_ratio": float(cl_eq[k] / cl[i]),
         "t_peak_dns": float(t[i]),
         "t_peak_plunge": float(t[k]),
+        "theory_nrmse": rom.relative_l2_error(theory_gust, theory_plain),
+        "nrmse_sears": rom.relative_l2_error(cl, cl_s),
+        "peak_ratio_sears": float(cl_s[j] / cl[i]),
         "cl_plunge": cl_eq,
+        "cl_sears": cl_s,
     }
 
 

@@ -238,10 +238,12 @@ rule mach_sweep:
         else [],
 
 
-# The rigid inputs' models against Theodorsen and against each other (validation.rigid_checks).
+# The rigid inputs' models against Theodorsen and against each other (validation.rigid_checks;
+# the base flows' drag enters the incidence equivalence).
 rule rigid_checks:
     input:
         models=expand(f"{ROM}/{{input}}.nc", mach=MACHS, input=RIGID),
+        baseflows=expand(f"{DNS}/baseflow.nc", mach=MACHS),
     output:
         table=f"{TAB}/rigid_checks.csv",
     log:

@@ -1,5 +1,6 @@
 """Rule `gust_plunge`: the open-loop gust's lift against the plunge model driven by the gust's
-velocity at mid-chord, h_dot = -v_g(x = c/2, t) (validation.gust_plunge_equivalence)."""
+velocity at mid-chord, h_dot = -v_g(x = c/2, t), and by its Sears-corrected equivalent
+(validation.gust_plunge_equivalence), with the acceptance on the latter."""
 
 import pandas as pd
 import xarray as xr
@@ -19,7 +20,9 @@ def main(snakemake):
         v = gust.v(0.5, t)
         r = validation.gust_plunge_equivalence(t, cl, v, plunge)
         row = {"mach": mach, "amplitude": gust.amplitude, "length": gust.length}
-        row.update({k: v for k, v in r.items() if k != "cl_plunge"})
+        row.update({k: v for k, v in r.items() if not k.startswith("cl_")})
+        row["tolerance_sears"] = validation.GUST_PLUNGE_NRMSE
+        row["pass"] = bool(r["nrmse_sears"] <= validation.GUST_PLUNGE_NRMSE)
         save_table(snakemake, pd.DataFrame([row]))
 
 

@@ -270,7 +270,9 @@ class CaseError(ValueError):
 
 
 def _key(path) -> str:
-    return ".".join(str(p) for p in path) or "<case>"
+    """The dotted path of a key; an empty or blank name shows as its repr (a path never
+    looks like the case's top level when the key is '')."""
+    return ".".join(str(p) if str(p).strip() else repr(p) for p in path) or "<case>"
 
 
 def validate_case(case: dict) -> dict:
