@@ -182,9 +182,9 @@ def test_cli_rejects_bad_case_before_compute(tmp_path, run_cli):
     assert not (tmp_path / "o.nc").exists()
 
 
-def test_checkpoint_without_momentum_balance_is_not_resumed(base, tmp_path):
-    """A checkpoint written before forced runs recorded the momentum balance cannot be
-    continued consistently: the run says so and starts afresh."""
+def test_checkpoint_of_an_older_format_is_not_resumed(base, tmp_path):
+    """A checkpoint without the digest of its arrays (written before they carried one, here
+    with the run's own key) cannot be vouched for: the run says so and starts afresh."""
     import io
 
     from flexwing.dns.case import case_hash
@@ -194,8 +194,113 @@ def test_checkpoint_without_momentum_balance_is_not_resumed(base, tmp_path):
     np.savez(out.with_name(out.name + ".ckpt.npz"), key=np.array(case_hash(case)), k=np.array(5))
     log = io.StringIO()
     ds = run_forced(TINY, out, base, log=log)
-    assert "predates the momentum-balance lift" in log.getvalue()
+    assert "older format" in log.getvalue() and "starting afresh" in log.getvalue()
     assert np.all(np.isfinite(ds.cl.values))
+
+
+def _damaged(path, how, rng):
+    """Damage a file in place: 'truncated' (its first half), 'flipped' (16 bytes of its
+    arrays' data inverted), 'random' (as many random bytes)."""
+    data = bytearray(path.read_bytes())
+    if how == "truncated":
+        data = data[: len(data) // 2]
+    elif how == "flipped":
+        for i in rng.integers(len(data) // 2, len(data) - 64, 16):
+            data[i] ^= 0xFF
+    else:
+        data = bytearray(rng.bytes(len(data)))
+    path.write_bytes(bytes(data))
+
+
+@pytest.mark.parametrize("how", ["truncated", "flipped", "random", "other_case"])
+def test_damaged_checkpoint_is_reported_and_the_run_starts_afresh(base, tmp_path, how):
+    """A checkpoint left by a killed run, then damaged (or replaced by another case's): the
+    resumed run reports it, starts afresh and ends equal to the uninterrupted run to the bit;
+    it never resumes from a state it cannot vouch for."""
+    import io
+
+    case = dict(TINY, time={"t_end": KILLED_T_END, "dt_output": 0.01}, run=KILLED_RUN)
+    case_file = tmp_path / "case.yaml"
+    case_file.write_text(yaml.safe_dump(case))
+    ref = run_forced(case, tmp_path / "ref.nc", base)
+    out = tmp_path / "run.nc"
+    ckpt = out.with_name(out.name + ".ckpt.npz")
+    env = dict(os.environ, FLEXWING_TEST_CHECKPOINT_EVERY_STEPS=str(KILL_EVERY),
+               FLEXWING_TEST_STOP_AFTER_CHECKPOINT="1")  # fmt: skip
+    proc = subprocess.run(_cli(case_file, out, base), stderr=subprocess.DEVNULL, env=env)
+    assert proc.returncode == -signal.SIGKILL and ckpt.exists() and not out.exists()
+    if how == "other_case":
+        other = dict(case, inputs={"mode1": {**case["inputs"]["mode1"], "w_max": 0.003}})
+        ckpt.unlink()
+        o = tmp_path / "other.nc"
+        subprocess.run(_cli(_write(tmp_path / "o.yaml", other), o, base), env=env,
+                       stderr=subprocess.DEVNULL)  # fmt: skip
+        o.with_name(o.name + ".ckpt.npz").rename(ckpt)
+        said = "another run's"
+    else:
+        _damaged(ckpt, how, np.random.default_rng(5))
+        said = "starting afresh"
+    log = io.StringIO()
+    ds = run_forced(case, out, base, log=log)
+    assert said in log.getvalue() and "resumed" not in log.getvalue()
+    assert ds.attrs["steps"] == ref.attrs["steps"]
+    np.testing.assert_array_equal(ds.cl.values, ref.cl.values)
+    assert not ckpt.exists()
+
+
+def _write(path, case):
+    path.write_text(yaml.safe_dump(case))
+    return path
+
+
+@pytest.mark.parametrize("how", ["truncated", "random", "nan", "grid", "not_a_base_flow"])
+def test_damaged_base_flow_is_refused_naming_the_file(base, tmp_path, run_cli, how):
+    """`flexwing dns --baseflow FILE` with a damaged or foreign FILE: exit status 2, the file
+    named with what is wrong, nothing written (no output, no checkpoint)."""
+    bad = tmp_path / f"{how}.nc"
+    bad.write_bytes(base.read_bytes())
+    if how in ("truncated", "random"):
+        _damaged(bad, how, np.random.default_rng(3))
+    else:
+        with xr.open_dataset(base) as ds:
+            ds = ds.load()
+        if how == "nan":
+            ds["p"][3, 4] = np.nan
+        elif how == "grid":
+            ds = ds.isel({ds["p"].dims[0]: slice(0, -1)})
+        else:
+            ds = ds.drop_vars("rho")
+        bad.unlink()
+        ds.to_netcdf(bad)
+    out = tmp_path / "out.nc"
+    r = run_cli("dns", _write(tmp_path / "case.yaml", TINY), "--out", out, "--baseflow", bad)
+    assert r.returncode == 2, r.stderr[-2000:]
+    assert "bad input file" in r.stderr and str(bad) in r.stderr and "Traceback" not in r.stderr
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["case.yaml", bad.name]
+
+
+@pytest.mark.parametrize("how", ["nan", "dims", "random"])
+def test_damaged_controller_is_refused_naming_the_file(base, tmp_path, run_cli, how):
+    """`flexwing dns --controller FILE` with NaN entries, matrices that do not fit together or
+    random bytes: exit status 2, the file named, nothing written."""
+    ctrl = _integral_controller(tmp_path / "ctrl.nc")
+    if how == "random":
+        _damaged(ctrl, how, np.random.default_rng(4))
+    else:
+        with xr.open_dataset(ctrl) as ds:
+            ds = ds.load()
+        if how == "nan":
+            ds["C"].values[...] = np.nan
+        else:
+            ds = ds.assign(A=(("s1", "s2"), np.eye(2)))
+        ctrl.unlink()
+        ds.to_netcdf(ctrl)
+    out = tmp_path / "out.nc"
+    case = _write(tmp_path / "case.yaml", _loop_case())
+    r = run_cli("dns", case, "--out", out, "--baseflow", base, "--controller", ctrl)
+    assert r.returncode == 2, r.stderr[-2000:]
+    assert str(ctrl) in r.stderr and "Traceback" not in r.stderr
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["case.yaml", "ctrl.nc"]
 
 
 # --------------------------------------------------------------------------- closed loop

@@ -133,3 +133,30 @@ def test_flexwing_check_exit_status_on_mutated_cases(tmp_path):
                              capture_output=True, text=True, timeout=120)  # fmt: skip
         assert run.returncode in (0, 2), f"mutation {i}: {change}: {run.stderr[-2000:]}"
         assert "Traceback" not in run.stderr, f"mutation {i}: {change}"
+
+
+@pytest.mark.parametrize(
+    "overrides, key",
+    [
+        ({"sine": {"omega": [0.1, float("nan")]}}, "sine.omega.1"),  # fuzz: paper.yaml, seed 7, #27
+        ({"sine": {"omega": [0.1, float("inf")]}}, "sine.omega.1"),
+        ({"pulse": {"w_max": float("nan")}}, "pulse.w_max"),
+        ({"reynolds": float("nan")}, "reynolds"),
+    ],
+)
+def test_nan_and_infinity_are_refused_where_a_number_goes(overrides, key):
+    """Replayed from the fuzzer: a NaN passes every bound of a schema (each comparison with it
+    is false) and reached the tags as 'cannot tag nan'; numbers must be finite."""
+    from conftest import load_campaign
+
+    with pytest.raises(ConfigError, match=key.replace(".", r"\.")):
+        load_campaign(overrides=overrides)
+
+
+def test_a_case_key_named_empty_is_named_as_such():
+    """Replayed from the fuzzer (case, seed 20261224, #245): a section renamed '' was reported
+    as an unknown key '<case>', the case's top level."""
+    case = json.loads(json.dumps(_pulse_case()))
+    case[""] = case.pop("inputs")
+    kind, message = case_outcome(case)
+    assert kind == "refused" and "''" in message and "<case>" not in message

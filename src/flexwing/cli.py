@@ -1,8 +1,9 @@
 """Command line: `flexwing baseflow CASE.yaml --out BASE.nc`, `flexwing dns CASE.yaml --out RUN.nc
 --baseflow BASE.nc`, `flexwing steady CASE.yaml --out STEADY.nc` (plate held at constant inputs),
 `flexwing check CASE.yaml`, `flexwing config-doc > config/README.md` (the config keys).
-Progress goes to stderr; a bad case fails before any compute, naming the key; a
-diverging run stops with the step, time and location of the failure (exit status 2/3).
+Progress goes to stderr; a bad case fails before any compute, naming the key, and so does a
+damaged or foreign base-flow or controller file, naming the file (exit status 2); a
+diverging run stops with the step, time and location of the failure (exit status 3).
 """
 
 from __future__ import annotations
@@ -60,6 +61,7 @@ def main(argv=None) -> int:
     from .dns import CaseError, ConvergenceError, DivergenceError, load_case
     from .dns.initial import InitialStateError
     from .dns.run import run_baseflow, run_forced, run_steady
+    from .ncio import DataFileError
 
     try:
         case = load_case(args.case)
@@ -103,6 +105,9 @@ def main(argv=None) -> int:
         return 2
     except InitialStateError as exc:
         print(f"flexwing: bad --initial: {exc}", file=sys.stderr)
+        return 2
+    except DataFileError as exc:
+        print(f"flexwing: bad input file: {exc}", file=sys.stderr)
         return 2
     except (DivergenceError, ConvergenceError) as exc:
         print(f"flexwing: run failed: {exc}", file=sys.stderr)

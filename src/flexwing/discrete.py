@@ -20,7 +20,7 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
-from .ncio import write_netcdf_atomic
+from .ncio import DataFileError, read_netcdf, require_finite, write_netcdf_atomic
 
 __all__ = ["DiscreteLTI", "load_discrete", "save_discrete"]
 
@@ -51,6 +51,9 @@ class DiscreteLTI:
             raise ValueError("controller: C must have one row per output")
         if not (np.isfinite(self.dt) and self.dt > 0):
             raise ValueError(f"controller: sample time dt must be > 0, got {self.dt}")
+        for name in "ABCD":
+            if not np.all(np.isfinite(getattr(self, name))):
+                raise ValueError(f"controller: {name} holds NaN or infinite values")
         self.dt = float(self.dt)
         self.x = np.zeros(n)
 
@@ -91,13 +94,19 @@ def save_discrete(ctrl: DiscreteLTI, path) -> Path:
 
 
 def load_discrete(path) -> DiscreteLTI:
-    """Read what :func:`save_discrete` wrote."""
-    with xr.open_dataset(path, engine="netcdf4") as ds:
-        attrs = dict(ds.attrs)
+    """Read what :func:`save_discrete` wrote; DataFileError naming the file when it is not a
+    controller file, its matrices do not fit together or hold NaN."""
+    what = "controller file"
+    ds = read_netcdf(path, what, ("A", "B", "C", "D", "signal_in", "signal_out"))
+    attrs = dict(ds.attrs)
+    mats = {k: np.asarray(ds[k].values, dtype=float) for k in "ABCD"}
+    require_finite(path, what, **mats)
+    try:
         return DiscreteLTI(
-            ds["A"].values, ds["B"].values, ds["C"].values, ds["D"].values,
-            float(attrs.pop("dt")),
+            mats["A"], mats["B"], mats["C"], mats["D"], float(attrs.pop("dt")),
             [str(s) for s in ds["signal_in"].values],
             [str(s) for s in ds["signal_out"].values],
             attrs,
         )  # fmt: skip
+    except (KeyError, TypeError, ValueError) as err:
+        raise DataFileError(path, f"{what}: {err}") from err

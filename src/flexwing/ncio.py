@@ -1,22 +1,103 @@
-"""Atomic output files: written to a temporary name in the target's folder, then renamed.
+"""Atomic output files: written to a temporary name in the target's folder, then renamed; and
+the reading side: a file a run reads that is missing, truncated, of another kind or holding
+non-finite numbers is a :class:`DataFileError` naming the file and what is wrong.
 
 A run killed while writing never leaves a truncated file under the final name (every netCDF
-file and table flexwing writes, and the DNS checkpoints, go through here). This module imports
-nothing of the project.
+file and table flexwing writes, and the DNS checkpoints, go through here). Checkpoints carry a
+digest of their arrays (:func:`save_npz_atomic` with ``digest=True``), so a damaged one is told
+from a sound one. This module imports nothing of the project.
 """
 
 from __future__ import annotations
 
 import contextlib
+import hashlib
 import os
 import tempfile
+import zipfile
 from collections.abc import Iterator
 from pathlib import Path
 
 import numpy as np
 import xarray as xr
 
-__all__ = ["atomic_path", "write_netcdf_atomic", "write_csv_atomic", "save_npz_atomic"]
+__all__ = [
+    "DataFileError",
+    "atomic_path",
+    "load_npz_checked",
+    "read_netcdf",
+    "require_finite",
+    "save_npz_atomic",
+    "write_csv_atomic",
+    "write_netcdf_atomic",
+]
+
+DIGEST_KEY = "_sha256"
+
+
+class DataFileError(ValueError):
+    """A file a run reads is missing, unreadable or not what it must be (``path``, ``problem``)."""
+
+    def __init__(self, path, problem: str):
+        super().__init__(f"{path}: {problem}")
+        self.path, self.problem = str(path), problem
+
+
+# what a damaged or foreign file raises on reading (netCDF4: OSError; zip: BadZipFile, EOFError)
+_READ_ERRORS = (OSError, ValueError, KeyError, TypeError, EOFError, zipfile.BadZipFile)
+
+
+@contextlib.contextmanager
+def reading(path, what: str) -> Iterator[None]:
+    """Turn any failure to read ``path`` (a ``what``) into a :class:`DataFileError`."""
+    try:
+        yield
+    except DataFileError:
+        raise
+    except FileNotFoundError:
+        raise DataFileError(path, f"no such file (expected a {what})") from None
+    except _READ_ERRORS as err:
+        raise DataFileError(path, f"not a readable {what} ({type(err).__name__}: {err})") from err
+
+
+def read_netcdf(path, what: str, variables=()) -> xr.Dataset:
+    """The whole netCDF file ``path`` in memory, with the ``variables`` it must hold."""
+    with reading(path, what), xr.open_dataset(path, engine="netcdf4") as ds:
+        ds = ds.load()
+    missing = [v for v in variables if v not in ds.variables]
+    if missing:
+        raise DataFileError(path, f"not a {what}: no variable {', '.join(missing)}")
+    return ds
+
+
+def require_finite(path, what: str, **arrays) -> None:
+    """Refuse a file whose named arrays hold NaN or infinity."""
+    for name, a in arrays.items():
+        a = np.asarray(a)
+        if a.dtype.kind in "fc" and not np.all(np.isfinite(a)):
+            raise DataFileError(path, f"{what}: {name} holds NaN or infinite values")
+
+
+def _digest(arrays) -> str:
+    h = hashlib.sha256()
+    for key in sorted(arrays):
+        a = np.ascontiguousarray(arrays[key])
+        h.update(f"{key}|{a.dtype.str}|{a.shape}|".encode())
+        h.update(a.tobytes())
+    return h.hexdigest()
+
+
+def load_npz_checked(path) -> dict:
+    """The arrays of an .npz written with ``digest=True``; DataFileError if the file cannot be
+    read, carries no digest (an older format) or its arrays do not match it (damaged)."""
+    with reading(path, "checkpoint"), np.load(path, allow_pickle=False) as z:
+        arrays = {k: z[k] for k in z.files}
+    stored = arrays.pop(DIGEST_KEY, None)
+    if stored is None:
+        raise DataFileError(path, "checkpoint without a digest (an older format)")
+    if str(stored) != _digest(arrays):
+        raise DataFileError(path, "checkpoint damaged: its arrays do not match their digest")
+    return arrays
 
 
 @contextlib.contextmanager
@@ -50,7 +131,10 @@ def write_csv_atomic(table, path: str | os.PathLike) -> Path:
     return Path(path)
 
 
-def save_npz_atomic(path: str | os.PathLike, **arrays) -> None:
-    """``np.savez`` of plain arrays to ``path``, atomically."""
+def save_npz_atomic(path: str | os.PathLike, digest: bool = False, **arrays) -> None:
+    """``np.savez`` of plain arrays to ``path``, atomically; with ``digest``, a SHA-256 of the
+    arrays is stored beside them (read back by :func:`load_npz_checked`)."""
+    if digest:
+        arrays = {**arrays, DIGEST_KEY: np.array(_digest(arrays))}
     with atomic_path(path) as tmp, open(tmp, "wb") as fh:
         np.savez(fh, **arrays)

@@ -21,7 +21,7 @@ from scipy.linalg import block_diag
 from .lti import lsim_foh, wrap_degrees
 from .maneuvers import Maneuver
 from .model import PulseModel
-from .ncio import write_netcdf_atomic
+from .ncio import DataFileError, read_netcdf, reading, require_finite, write_netcdf_atomic
 from .provenance import provenance_attrs
 
 __all__ = [
@@ -335,15 +335,16 @@ def save_model(model: PulseModel | Rom, path) -> Path:
 
 def load_model(path) -> PulseModel | Rom:
     """Read what :func:`save_model` wrote; the result equals the saved model exactly."""
-    with xr.open_dataset(path, engine="netcdf4") as ds:
-        ds = ds.load()
+    what = "model file"
+    ds = read_netcdf(path, what)
     kind = ds.attrs.get("flexwing_kind")
     if kind not in ("PulseModel", "Rom"):
-        raise ValueError(f"{path}: not a flexwing model file (flexwing_kind={kind!r})")
-    n = int(ds.attrs["n_models"])
+        raise DataFileError(path, f"not a flexwing {what} (flexwing_kind={kind!r})")
+    require_finite(path, what, **{k: v.values for k, v in ds.data_vars.items()})
     models = []
-    for i in range(n):
-        p = f"m{i}_"
-        a = {k.removeprefix(p): v for k, v in ds.attrs.items() if k.startswith(p)}
-        models.append(_model_from(ds, p, a))
+    with reading(path, what):
+        for i in range(int(ds.attrs["n_models"])):
+            p = f"m{i}_"
+            a = {k.removeprefix(p): v for k, v in ds.attrs.items() if k.startswith(p)}
+            models.append(_model_from(ds, p, a))
     return Rom(models) if kind == "Rom" else models[0]

@@ -17,6 +17,7 @@ This module imports nothing of the project.
 from __future__ import annotations
 
 import copy
+import math
 from collections.abc import Mapping
 from pathlib import Path
 
@@ -84,7 +85,18 @@ def _with_defaults(validator_class):
     return validators.extend(validator_class, {"properties": set_defaults})
 
 
-_DefaultFilling = _with_defaults(Draft202012Validator)
+def _finite_number(checker, instance) -> bool:
+    """JSON's numbers are finite: NaN and infinity (YAML's .nan, .inf) are not numbers here,
+    so that no bound of a schema is passed by a NaN (every comparison with it is false)."""
+    number = Draft202012Validator.TYPE_CHECKER.is_type(instance, "number")
+    return number and (isinstance(instance, int) or math.isfinite(instance))
+
+
+_FINITE = validators.extend(
+    Draft202012Validator,
+    type_checker=Draft202012Validator.TYPE_CHECKER.redefine("number", _finite_number),
+)
+_DefaultFilling = _with_defaults(_FINITE)
 
 
 def error_key(error: jsonschema.ValidationError) -> str:

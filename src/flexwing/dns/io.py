@@ -19,7 +19,7 @@ from __future__ import annotations
 import numpy as np
 import xarray as xr
 
-from ..ncio import save_npz_atomic
+from ..ncio import DataFileError, load_npz_checked, read_netcdf, require_finite, save_npz_atomic
 from ..provenance import provenance_attrs
 from .gas import conserved_numpy
 
@@ -30,12 +30,13 @@ INPUT_UNITS = {
 
 
 def save_checkpoint(path, **arrays) -> None:
-    save_npz_atomic(path, **arrays)
+    """The arrays, atomically, with their digest."""
+    save_npz_atomic(path, digest=True, **arrays)
 
 
 def load_checkpoint(path) -> dict:
-    with np.load(path, allow_pickle=False) as z:
-        return {k: z[k] for k in z.files}
+    """What :func:`save_checkpoint` wrote; DataFileError when it is damaged or older."""
+    return load_npz_checked(path)
 
 
 def _input_attrs(label: str) -> tuple[str, str]:
@@ -212,8 +213,15 @@ def baseflow_dataset(
     return ds
 
 
-def read_baseflow(path, gas) -> tuple[np.ndarray, dict]:
-    with xr.open_dataset(path, engine="netcdf4") as ds:
-        rho, u, v, p = (ds[k].values for k in ("rho", "u", "v", "p"))
-        attrs = dict(ds.attrs)
-    return np.ascontiguousarray(conserved_numpy(rho, u, v, p, gas)), attrs
+def read_baseflow(path, gas, shape=None) -> tuple[np.ndarray, dict]:
+    """The conserved state and attributes of a base-flow file; DataFileError if it is not one,
+    is not on a grid of ``shape`` (nx, ny), or holds non-finite or non-positive rho or p."""
+    what = "base-flow file"
+    ds = read_netcdf(path, what, ("rho", "u", "v", "p"))
+    rho, u, v, p = (ds[k].values for k in ("rho", "u", "v", "p"))
+    if shape is not None and any(a.shape != tuple(shape) for a in (rho, u, v, p)):
+        raise DataFileError(path, f"{what} on a grid of {rho.shape}, the case's is {tuple(shape)}")
+    require_finite(path, what, rho=rho, u=u, v=v, p=p)
+    if not (np.all(rho > 0) and np.all(p > 0)):
+        raise DataFileError(path, f"{what}: rho or p not positive everywhere")
+    return np.ascontiguousarray(conserved_numpy(rho, u, v, p, gas)), dict(ds.attrs)

@@ -35,7 +35,7 @@ import numpy as np
 
 from ..discrete import DiscreteLTI, load_discrete
 from ..maneuvers import Commanded, maneuver_from_dict
-from ..ncio import write_netcdf_atomic
+from ..ncio import DataFileError, write_netcdf_atomic
 from .case import CaseError, case_hash, case_yaml, output_times, validate_case
 from .forces import CV_BOXES
 from .initial import state_from_file
@@ -153,6 +153,24 @@ def _say(log, text: str) -> None:
     stream.flush()
 
 
+def _checkpoint(ckpt: Path, key: str, log) -> dict | None:
+    """The checkpoint at ``ckpt`` if it is this run's (``key``) and sound, else None: a
+    damaged one (its digest does not match), one of an older format or another run's is
+    reported and the run starts afresh (the next save replaces it); it never resumes from a
+    state it cannot vouch for."""
+    if not ckpt.exists():
+        return None
+    try:
+        c = load_checkpoint(ckpt)
+    except DataFileError as err:
+        _say(log, f"{err}: starting afresh")
+        return None
+    if str(c.get("key")) != key:
+        _say(log, f"checkpoint {ckpt} is another run's: starting afresh")
+        return None
+    return c
+
+
 def _checkpoint_path(out: Path, checkpoint_path) -> Path:
     return Path(checkpoint_path) if checkpoint_path else out.with_name(out.name + ".ckpt.npz")
 
@@ -250,20 +268,16 @@ def _converge(case: dict, out: Path, *, static: bool, log, checkpoint_path, init
         hist["cl_cv"] = []
     wall_before = 0.0
     start = {"initial_state": "impulsive start"}
-    if ckpt.exists():
-        c = load_checkpoint(ckpt)
-        if str(c["key"]) == key:
-            solver.q[:] = c["q"]
-            solver.t, solver.step_count = float(c["t"]), int(c["step"])
-            wall_before = float(c["wall"])
-            for k in hist:
-                hist[k] = list(c["h_" + k]) if "h_" + k in c else [math.nan] * len(c["h_time"])
-            _say(
-                log,
-                f"resumed from checkpoint {ckpt} at step {solver.step_count}, t = {solver.t:.6g}",
-            )
-            if "start" in c:  # how the checkpointed march began
-                start = json.loads(str(c["start"]))
+    c = _checkpoint(ckpt, key, log)
+    if c is not None:
+        solver.q[:] = c["q"]
+        solver.t, solver.step_count = float(c["t"]), int(c["step"])
+        wall_before = float(c["wall"])
+        for k in hist:
+            hist[k] = list(c["h_" + k]) if "h_" + k in c else [math.nan] * len(c["h_time"])
+        _say(log, f"resumed from checkpoint {ckpt} at step {solver.step_count}, t = {solver.t:.6g}")
+        if "start" in c:  # how the checkpointed march began
+            start = json.loads(str(c["start"]))
     if not solver.step_count:
         if initial is not None:
             q0, start = state_from_file(initial, solver.grid, solver.gas)
@@ -505,7 +519,7 @@ def run_forced(case: dict, out, baseflow, *, log=None, checkpoint_path=None, con
     ckpt = _checkpoint_path(out, checkpoint_path)
     solver = build_solver(case, with_inputs=True)
     loop = None if controller is None else _Loop(case, controller, solver.body.inputs)
-    q_base, battrs = read_baseflow(baseflow, solver.gas)
+    q_base, battrs = read_baseflow(baseflow, solver.gas, solver.q.shape[1:])
     # a base flow marched with global or with local steps (baseflow.local_time_step): the same
     # steady state to the residual tolerance, so either one starts the forced run
     key = _baseflow_key(case)
@@ -531,23 +545,17 @@ def run_forced(case: dict, out, baseflow, *, log=None, checkpoint_path=None, con
     k = 0
     dt_min, dt_max, wall_before = math.inf, 0.0, 0.0
     snaps = []
-    if ckpt.exists():
-        c = load_checkpoint(ckpt)
-        if str(c["key"]) == run_key and "mb" not in c:
-            _say(log, f"checkpoint {ckpt} predates the momentum-balance lift: starting afresh")
-        elif str(c["key"]) == run_key:
-            solver.q[:] = c["q"]
-            solver.t, solver.step_count = float(c["t"]), int(c["step"])
-            k = int(c["k"])
-            cl[:k], cd[:k], mb[:k] = c["cl"][:k], c["cd"][:k], c["mb"][:k]
-            dt_min, dt_max, wall_before = float(c["dt_min"]), float(c["dt_max"]), float(c["wall"])
-            solver.restore_split_state(c)
-            if loop is not None:
-                loop.restore(c)
-            _say(
-                log,
-                f"resumed from checkpoint {ckpt} at step {solver.step_count}, t = {solver.t:.6g}",
-            )
+    c = _checkpoint(ckpt, run_key, log)
+    if c is not None:
+        solver.q[:] = c["q"]
+        solver.t, solver.step_count = float(c["t"]), int(c["step"])
+        k = int(c["k"])
+        cl[:k], cd[:k], mb[:k] = c["cl"][:k], c["cd"][:k], c["mb"][:k]
+        dt_min, dt_max, wall_before = float(c["dt_min"]), float(c["dt_max"]), float(c["wall"])
+        solver.restore_split_state(c)
+        if loop is not None:
+            loop.restore(c)
+        _say(log, f"resumed from checkpoint {ckpt} at step {solver.step_count}, t = {solver.t:.6g}")
     if k == 0:
         solver.q[:] = q_base
         solver.t = 0.0
