@@ -16,7 +16,7 @@ gas: {prandtl: 0.72, gamma: 1.4}
 # frame mapped: the plate stays flat and still on the grid; its chord-mean displacement moves
 # the frame and the rest of its mean line maps the grid's columns, so that no part of it ever
 # moves across a cell (docs/dns.md, "Sub-cell consistency"); lab moves the geometry itself
-body: {thickness: 0.009, kernel_width: 2.0, pitch_axis: 0.25, bdim_order: 1, frame: mapped}
+body: {thickness: 0.009, kernel_width: 1.5, pitch_axis: 0.25, bdim_order: 1, frame: mapped}
 
 # laptop grid of the paper's family (paper: extent 60, nx 409, ny 460, dx_min 0.001): 200 x 160
 # nodes over 30 c, dx_min 0.004 with a node on each edge (6-7 % stretching per cell), chosen
