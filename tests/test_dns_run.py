@@ -384,3 +384,59 @@ def test_closed_loop_sigkill_resume_matches_uninterrupted_run(base, tmp_path):
         assert np.abs(ds.cl.values - ref.cl.values).max() <= 1e-12
         np.testing.assert_array_equal(ds["cl_measured"].values, ref["cl_measured"].values)
         np.testing.assert_array_equal(ds["W"].values, ref["W"].values)
+
+
+def test_random_kills_lose_nothing_and_never_leave_a_partial_file(base, tmp_path):
+    """One forced run SIGKILLed 10 times at seeded random instants (checkpoints every 40 steps,
+    every write held 0.2 s between its temporary file and the rename, so that kills land inside
+    checkpoint and output writes too) and resumed each time with the same command: the final
+    file equals the uninterrupted run to the bit, and the output path never holds anything but
+    nothing or the complete file."""
+    import random
+    import time
+
+    case = dict(TINY, time={"t_end": 4.0, "dt_output": 0.01}, run=KILLED_RUN)
+    case_file = _write(tmp_path / "case.yaml", case)
+    ref = run_forced(case, tmp_path / "ref.nc", base)
+    out = tmp_path / "run.nc"
+    env = dict(os.environ, FLEXWING_TEST_CHECKPOINT_EVERY_STEPS="40",
+               FLEXWING_TEST_SLOW_WRITE_S="0.2")  # fmt: skip
+    rng, kills = random.Random(20261224), 0
+    for _ in range(40):  # at most: each try either is killed or finishes
+        proc = subprocess.Popen(_cli(case_file, out, base), env=env, stderr=subprocess.DEVNULL)
+        try:
+            proc.wait(timeout=rng.uniform(1.0, 2.5))
+        except subprocess.TimeoutExpired:
+            proc.send_signal(signal.SIGKILL)
+            proc.wait()
+            kills += 1
+        if out.exists():  # only ever the whole run
+            with xr.open_dataset(out) as ds:
+                np.testing.assert_array_equal(ds.cl.values, ref.cl.values)
+        if proc.returncode == 0 or kills == 10:
+            break
+        time.sleep(0.05)
+    subprocess.run(_cli(case_file, out, base), check=True, stderr=subprocess.DEVNULL)
+    assert kills == 10
+    with xr.open_dataset(out) as ds:
+        assert ds.attrs["steps"] == ref.attrs["steps"]
+        np.testing.assert_array_equal(ds.cl.values, ref.cl.values)
+        np.testing.assert_array_equal(ds.cd.values, ref.cd.values)
+    assert not out.with_name(out.name + ".ckpt.npz").exists()
+
+
+def test_two_writers_to_one_output_leave_one_complete_file(base, tmp_path):
+    """Two `flexwing dns` runs of one case to the same --out at once: both finish, and the file
+    is one complete run equal to the uninterrupted one (each write is a rename of a complete
+    temporary file; they share the checkpoint, which holds the same case's state)."""
+    case = dict(TINY, time={"t_end": 0.3, "dt_output": 0.01})
+    case_file = _write(tmp_path / "case.yaml", case)
+    ref = run_forced(case, tmp_path / "ref.nc", base)
+    out = tmp_path / "run.nc"
+    procs = [subprocess.Popen(_cli(case_file, out, base), stderr=subprocess.PIPE, text=True)
+             for _ in range(2)]  # fmt: skip
+    for p in procs:
+        _, err = p.communicate(timeout=300)
+        assert p.returncode == 0, err[-2000:]
+    with xr.open_dataset(out) as ds:
+        np.testing.assert_array_equal(ds.cl.values, ref.cl.values)

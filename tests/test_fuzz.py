@@ -160,3 +160,26 @@ def test_a_case_key_named_empty_is_named_as_such():
     case[""] = case.pop("inputs")
     kind, message = case_outcome(case)
     assert kind == "refused" and "''" in message and "<case>" not in message
+
+
+@pytest.mark.fuzz
+def test_accepted_mutations_are_planned_by_snakemake(tmp_path):
+    """The accepted mutations of config.yaml that an overlay can express (values changed,
+    lists emptied or extended, keys added: not dropped, renamed or moved, which an overlay on
+    config/config.yaml cannot undo) given to `snakemake -n --configfile`: every one planned
+    (exit 0), as their cases all passed validate_case. The first 30 of seed 7."""
+    doc, planned = _raw("config.yaml"), 0
+    for i, mutated, change in mutations(doc, seed=7, n=600):
+        if change.kind in ("drop", "rename", "move") or config_outcome(mutated)[0] != "accepted":
+            continue
+        path = tmp_path / f"m{i}.yaml"
+        path.write_text(yaml.safe_dump(mutated, allow_unicode=True))
+        run = subprocess.run(
+            ["snakemake", "-n", "--quiet", "--configfile", str(path)],
+            cwd=ROOT, capture_output=True, text=True, timeout=300,
+        )  # fmt: skip
+        assert run.returncode == 0, f"seed 7, mutation {i}: {change}: {run.stderr[-3000:]}"
+        planned += 1
+        if planned == 30:
+            break
+    assert planned == 30

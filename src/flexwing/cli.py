@@ -3,7 +3,8 @@
 `flexwing check CASE.yaml`, `flexwing config-doc > config/README.md` (the config keys).
 Progress goes to stderr; a bad case fails before any compute, naming the key, and so does a
 damaged or foreign base-flow or controller file, naming the file (exit status 2); a
-diverging run stops with the step, time and location of the failure (exit status 3).
+diverging run stops with the step, time and location of the failure (exit status 3); an
+output that cannot be written (a full disk) leaves the previous file unchanged (exit status 4).
 """
 
 from __future__ import annotations
@@ -61,7 +62,7 @@ def main(argv=None) -> int:
     from .dns import CaseError, ConvergenceError, DivergenceError, load_case
     from .dns.initial import InitialStateError
     from .dns.run import run_baseflow, run_forced, run_steady
-    from .ncio import DataFileError
+    from .ncio import DataFileError, OutputWriteError
 
     try:
         case = load_case(args.case)
@@ -112,6 +113,9 @@ def main(argv=None) -> int:
     except (DivergenceError, ConvergenceError) as exc:
         print(f"flexwing: run failed: {exc}", file=sys.stderr)
         return 3
+    except OutputWriteError as exc:
+        print(f"flexwing: {exc}", file=sys.stderr)
+        return 4
     return 0
 
 

@@ -13,6 +13,7 @@ from __future__ import annotations
 import contextlib
 import hashlib
 import os
+import shutil
 import tempfile
 import zipfile
 from collections.abc import Iterator
@@ -23,6 +24,7 @@ import xarray as xr
 
 __all__ = [
     "DataFileError",
+    "OutputWriteError",
     "atomic_path",
     "load_npz_checked",
     "read_netcdf",
@@ -41,6 +43,11 @@ class DataFileError(ValueError):
     def __init__(self, path, problem: str):
         super().__init__(f"{path}: {problem}")
         self.path, self.problem = str(path), problem
+
+
+class OutputWriteError(OSError):
+    """An output could not be written (a full disk, a vanished folder): nothing was written
+    under its name, and a previous file there is unchanged."""
 
 
 # what a damaged or foreign file raises on reading (netCDF4: OSError; zip: BadZipFile, EOFError)
@@ -103,7 +110,8 @@ def load_npz_checked(path) -> dict:
 @contextlib.contextmanager
 def atomic_path(path: str | os.PathLike) -> Iterator[Path]:
     """Yield a temporary path beside ``path``; on success it replaces ``path``, on any error
-    it is removed (the parent folder is created)."""
+    it is removed (the parent folder is created), and a failure to write or rename it (a full
+    disk) is an :class:`OutputWriteError` naming the path and the free space."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
@@ -111,10 +119,28 @@ def atomic_path(path: str | os.PathLike) -> Iterator[Path]:
     tmp = Path(tmp)
     try:
         yield tmp
+        _test_slow_write()
         os.replace(tmp, path)
+    except (OSError, RuntimeError) as err:  # netCDF4 reports a full disk as "NetCDF: HDF error"
+        free = shutil.disk_usage(path.parent).free if path.parent.exists() else 0
+        raise OutputWriteError(
+            f"could not write {path} ({type(err).__name__}: {err}; {free / 2**20:.2f} MiB free "
+            f"in {path.parent}): nothing written under that name, a previous file is unchanged"
+        ) from err
     finally:
         if tmp.exists():
             tmp.unlink()
+
+
+def _test_slow_write() -> None:
+    """TEST HOOK (the random-kill tests only): ``FLEXWING_TEST_SLOW_WRITE_S=x`` holds every
+    atomic write x seconds between its complete temporary file and the rename, so that a kill
+    at a random instant often lands inside a write."""
+    delay = float(os.environ.get("FLEXWING_TEST_SLOW_WRITE_S", "0") or 0)
+    if delay > 0:
+        import time
+
+        time.sleep(delay)
 
 
 def write_netcdf_atomic(ds: xr.Dataset, path: str | os.PathLike) -> Path:
