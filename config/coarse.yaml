@@ -8,6 +8,8 @@
 # Measured (docs/validation.md): C_W 1.83 / 1.82 / 0.32 for modes 1-3, 20 / 8 / 43 % below the
 # converged values; pulse lift at peak W_dot 0.822 / 0.817 of piston theory.
 grid: {dx_min: 0.015, align_edges: false}
+# the plate its results were measured with: the 2-cell kernel, the geometry moving on the grid
+body: {kernel_width: 2.0, frame: lab}
 solver: {viscous: explicit}
 baseflow: {local_time_step: false}
 sine: {excitation: single, fit_periods: 2}

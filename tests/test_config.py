@@ -128,19 +128,20 @@ def test_converged_profile_runs_the_lean_s2_grid_with_rkl2_and_the_step_independ
         assert case["numerics"]["step_independent"] is True, job
         assert case["numerics"]["filter_time"] == "acoustic", job
         assert case["body"]["kernel_width"] == 1.5, job
-        assert case["body"]["frame"] == "lab", job  # its references are the lab frame's
+        assert case["body"]["frame"] == "mapped", job
     assert len(conv["sine"]["omega"]) >= 2 and conv["modes"] == [1, 2, 3]
 
 
 def test_default_campaign_is_the_measured_grid_choice(default):
     """The default campaign is the row of docs/validation.md ("Choosing the default grid") that
-    meets both targets: 200 x 160 nodes over 30 c, dx_min 0.004 with the edges on nodes, RKL2
-    with the stage blend, a local-step base flow and one multisine per mode fitted over one
-    base period."""
+    meets both targets: 200 x 160 nodes over 30 c, dx_min 0.004 with the edges on nodes, the
+    BDIM kernel 1.5 cells wide in the mapped frame, RKL2 with the stage blend, a local-step base
+    flow and one multisine per mode fitted over one base period."""
     assert job_counts(default)["multisine"] == 3 and job_counts(default).get("sine", 0) == 0
     grid = {"extent": 30.0, "nx": 200, "ny": 160, "dx_min": 0.004, "align_edges": True}
     for job, case in cases.all_cases(default).items():
         assert case["grid"] == grid, job
+        assert case["body"]["kernel_width"] == 1.5 and case["body"]["frame"] == "mapped", job
         assert case["time"]["viscous"] == "rkl2", job
         assert not case["numerics"].get("step_independent", False), job
     assert default["baseflow"]["local_time_step"] is True
@@ -164,6 +165,8 @@ def test_coarse_overlays_keep_the_previous_default_numerics(default, overlays):
             assert not case["grid"].get("align_edges", False), job
             assert not case.get("baseflow", {}).get("local_time_step", False), job
         assert case["time"].get("viscous", "explicit") == "explicit", job
+        if "body" in case:
+            assert case["body"]["kernel_width"] == 2.0 and case["body"]["frame"] == "lab", job
     assert cfg["sine"]["excitation"] == "single" and cfg["sine"]["fit_periods"] == 2
     if alone:
         assert job_counts(cfg)["sine"] == 12
@@ -483,13 +486,13 @@ def test_the_schema_takes_its_labels_and_the_body_and_gas_blocks_from_the_librar
     assert schema["properties"]["body"]["$ref"] == "urn:flexwing:case#/$defs/body"
     assert schema["properties"]["gas"]["$ref"] == "urn:flexwing:case#/$defs/gas"
     config = load()
-    # the campaign places the plate in the mapped frame; every other body key is the DNS's
-    # default, filled in as the DNS fills it
-    assert config["body"]["frame"] == "mapped"
-    dns = validate_case({"body": {"frame": "mapped"}})
+    # the campaign places the plate in the mapped frame with the kernel 1.5 cells wide; every
+    # other body key is the DNS's default, filled in as the DNS fills it
+    ours = {"frame": "mapped", "kernel_width": 1.5}
+    dns = validate_case({"body": ours})
     assert config["body"] == dns["body"]
     defaults = {k: v["default"] for k, v in BODY_SCHEMA["properties"].items()}
-    assert config["body"] == {**defaults, "frame": "mapped"}
+    assert config["body"] == {**defaults, **ours}
     assert config["gas"] == {k: v["default"] for k, v in GAS_PROPERTIES.items()}
 
 
