@@ -66,6 +66,7 @@ def _run_configs(seed: int, n: int) -> dict:
             except Exception as err:  # a traceback: the defect this test exists for
                 pytest.fail(f"{where}: {change}: {type(err).__name__}: {err}")
             counts[_judge(outcome, change, where)] += 1
+    print(f"configs, seed {seed}, {n} per file: {counts}")
     return counts
 
 
@@ -107,6 +108,7 @@ def _run_cases(seed: int, n: int) -> dict:
         except Exception as err:
             pytest.fail(f"{where}: {change}: {type(err).__name__}: {err}")
         counts[_judge(outcome, change, where)] += 1
+    print(f"cases, seed {seed}: {counts}")
     return counts
 
 

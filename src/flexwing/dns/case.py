@@ -22,6 +22,7 @@ whose node count cannot reach the requested extent, ...
 from __future__ import annotations
 
 import copy
+import functools
 import hashlib
 import json
 from pathlib import Path
@@ -294,9 +295,10 @@ def validate_case(case: dict) -> dict:
         raise CaseError(f"case key {_key(path)!r}: {e.message}")
     for label, man in data["inputs"].items():
         try:
-            maneuver_from_dict(man)
+            m = maneuver_from_dict(man)
         except (ValueError, TypeError, KeyError) as exc:
             raise CaseError(f"case key 'inputs.{label}': {exc}") from None
+        _check_amplitude(label, m, data["time"]["t_end"])
     if "feedback" in data:
         try:
             maneuver_from_dict(data["feedback"]["reference"])
@@ -323,12 +325,16 @@ def validate_case(case: dict) -> dict:
     if g["dx_min"] * (g["nx"] - 1) > g["extent"] * 1.0000001 and g["nx"] > 0:
         raise CaseError("case key 'grid.dx_min': nx * dx_min exceeds grid.extent")
     if g["dx_min"] * (g["ny"] - 1) > ey * 1.0000001:
-        raise CaseError("case key 'grid.dx_min': ny * dx_min exceeds the y extent")
+        raise CaseError(
+            "case key 'grid.dx_min': ny * dx_min exceeds the y extent (grid.extent_y, else "
+            "grid.extent)"
+        )
     if g["extent"] <= 1.5 or ey <= 0.5:
         raise CaseError("case key 'grid.extent': the domain must contain the plate (extent > 1.5)")
     n = data["numerics"]
     if 2 * n["sponge_width"] >= min(g["extent"], ey) - 1.0:
         raise CaseError("case key 'numerics.sponge_width': sponges would cover the plate")
+    _check_sponge_rate(data, _checked_grid(data))
     tm = data["time"]
     if tm["dt_output"] > tm["t_end"]:
         raise CaseError("case key 'time.dt_output': larger than time.t_end")
@@ -339,6 +345,72 @@ def validate_case(case: dict) -> dict:
     if tm["dt"] is not None:
         check_fixed_dt(data)
     return data
+
+
+#: the largest deflection a case may ask for: |W| in chords for the modes and plunge (the
+#: mapped frame's columns and the linear models are for small deflections; the solver diverges
+#: on the tiny test grid by W = 0.5), |alpha| in radians for pitch
+MAX_DEFLECTION = {"pitch": 0.2, "other": 0.1}
+
+
+def _check_amplitude(label: str, maneuver, t_end: float) -> None:
+    """Refuse an input whose W(t) leaves +-MAX_DEFLECTION over [0, t_end] (sampled every
+    t_end / 20000; a commanded input's W is not known before the run)."""
+    if getattr(maneuver, "kind", "") == "commanded":
+        return
+    limit = MAX_DEFLECTION["pitch" if label == "pitch" else "other"]
+    with np.errstate(all="ignore"):
+        w = np.asarray(maneuver(np.linspace(0.0, t_end, 20001))[0], dtype=float)
+    peak = float(np.max(np.abs(w))) if w.size else 0.0
+    if not (peak <= limit):
+        unit = "rad" if label == "pitch" else "chords"
+        raise CaseError(
+            f"case key 'inputs.{label}': the input reaches |W| = {peak:.4g} {unit}, above "
+            f"{limit} (small deflections only)"
+        )
+
+
+#: RK4's stability bound on the real axis, |lambda dt| <= 2.785: the sponge's relaxation
+#: sigma (q - q_target) is integrated in the RK4 stages, so sigma times the step stays below it
+SPONGE_RK4_BOUND = 2.78
+
+
+def _checked_grid(case: dict):
+    """The case's grid, or a CaseError naming the grid's keys when no stretched grid of nx x ny
+    nodes with that smallest cell spans that extent."""
+    g = case["grid"]
+    try:
+        grid = _grid_of(tuple(sorted((k, v) for k, v in g.items())))
+    except (ValueError, ArithmeticError, RuntimeError) as exc:
+        raise CaseError(
+            f"case key 'grid.extent': no stretched grid of {g['nx']} x {g['ny']} nodes with "
+            f"grid.dx_min {g['dx_min']:g} spans grid.extent {g['extent']:g} (extent_y "
+            f"{g['extent_y']}): {exc}"
+        ) from None
+    if not (np.all(np.isfinite(grid.x)) and np.all(np.isfinite(grid.y))):
+        raise CaseError(f"case key 'grid.extent': the grid of {g} is not finite")
+    return grid
+
+
+@functools.lru_cache(maxsize=256)
+def _grid_of(grid_items: tuple):
+    """The grid of a case's grid block (as sorted items), built once for the checks: a
+    campaign validates many cases on one grid, and an edge-aligned grid takes 0.2 s."""
+    return build_grid({"grid": dict(grid_items)})
+
+
+def _check_sponge_rate(case: dict, grid) -> None:
+    """The sponge's strongest relaxation times the largest step any scheme takes here (the
+    free stream's acoustic limit) within RK4's bound."""
+    ra, _ = stability_rates(case, grid)
+    dt = CFL_LIMIT / ra
+    sigma = case["numerics"]["sponge_strength"]
+    if sigma * dt > SPONGE_RK4_BOUND:
+        raise CaseError(
+            f"case key 'numerics.sponge_strength': {sigma:g} times the largest stable step "
+            f"{dt:.3e} is {sigma * dt:.3g}, above RK4's bound {SPONGE_RK4_BOUND} for the "
+            f"sponge's relaxation (at most {SPONGE_RK4_BOUND / dt:.4g} on this grid)"
+        )
 
 
 def output_times(case: dict) -> np.ndarray:
