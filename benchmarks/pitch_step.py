@@ -13,40 +13,34 @@ mean relative difference of C_L and the largest.
 
 `--grid NAME[=OVERLAY]` adds a grid: the campaign config (`--configfile`, default
 config/config.yaml) with the overlay's keys on top (its grid, body and numerics). Runs and base
-flows go to `--workdir`; a finished run is reused.
+flows go to `--workdir`; a finished run is reused. `--reference CSV:COLUMN` takes the reference
+grid's lift from an earlier table instead of running it again:
+
+    python benchmarks/pitch_step.py --grid default \\
+        --reference docs/results/rigid/pitch_step.csv:s2 --out docs/results/rigid/pitch_step.csv
 """
 
 from __future__ import annotations
 
 import argparse
-import copy
-import math
 import sys
 from pathlib import Path
 
 import numpy as np
 
 ROOT = Path(__file__).resolve().parents[1]
-STEP = {"kind": "linear_ramp", "w_max": math.radians(0.1), "a": 100.0, "t1": 0.05, "t2": 0.06}
 
 
 def _case(files, mach, t_end, dt_output, frame):
-    from flexwing.cases import baseflow_case
+    from flexwing.cases import pitch_step_cases
     from flexwing.config import load_config
 
     config, _ = load_config(
         *files, schema=ROOT / "workflow/schemas/config.schema.yaml", studies=ROOT / "config/studies"
     )
-    base = baseflow_case(config, mach)
-    base["body"]["pitch_axis"] = 0.0
+    base, forced = pitch_step_cases(config, mach, t_end, dt_output)
     if frame:
-        base["body"]["frame"] = frame
-    forced = copy.deepcopy(base)
-    forced["inputs"] = {"pitch": dict(STEP)}
-    forced["time"] = {**{k: v for k, v in base["time"].items() if k != "dt_output"},
-                      "t_end": t_end, "dt_output": dt_output}  # fmt: skip
-    forced.pop("baseflow", None)
-    forced["baseflow"] = {"local_time_step": base["baseflow"]["local_time_step"]}
+        base["body"]["frame"] = forced["body"]["frame"] = frame
     return base, forced
 
 
@@ -60,6 +54,8 @@ def main(argv=None) -> int:
     p.add_argument("--frame", default=None, help="body frame for every grid (default: config's)")
     p.add_argument("--out", required=True)
     p.add_argument("--workdir", default="results/pitch_step")
+    p.add_argument("--reference", help="CSV:COLUMN, a grid's lift from an earlier table (same "
+                   "times), appended last as the reference instead of run again")  # fmt: skip
     args = p.parse_args(argv)
 
     import pandas as pd
@@ -85,11 +81,18 @@ def main(argv=None) -> int:
             table[name] = ds["cl"].values
             print(f"{name}: {ds.attrs['grid_nx']} x {ds.attrs['grid_ny']}, dx_min "
                   f"{ds.attrs['grid_dx_min']:.5g}, frame {ds.attrs['body_frame']}")  # fmt: skip
+    names = [s.partition("=")[0] for s in args.grid]
+    if args.reference:
+        path, _, column = args.reference.rpartition(":")
+        earlier = pd.read_csv(path)
+        if not np.allclose(earlier["time"].to_numpy(), table["time"]):
+            raise SystemExit(f"{path}: not on this run's output times")
+        table[column] = earlier[column].to_numpy()
+        names.append(column)
     df = pd.DataFrame(table)
     out = Path(args.out)
     out.parent.mkdir(parents=True, exist_ok=True)
     df.to_csv(out, index=False)
-    names = [s.partition("=")[0] for s in args.grid]
     ref = df[names[-1]].to_numpy()
     window = (df["time"] >= 1.0) & (df["time"] <= args.t_end)
     for name in names[:-1]:

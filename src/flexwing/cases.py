@@ -28,6 +28,8 @@ from .dns.case import CaseError, validate_case
 from .maneuvers import base_frequency, low_peak_phases, sine_run_length
 
 __all__ = [
+    "PITCH_STEP",
+    "pitch_step_cases",
     "pulse_maneuver",
     "sine_maneuver",
     "sine_t_end",
@@ -206,6 +208,25 @@ def baseflow_case(config: Mapping, mach: str | float, grid: Mapping | None = Non
     b = case["baseflow"]
     case["time"] = _time(config, b["t_max"], b.get("check_every", 1.0))
     return case
+
+
+#: the rigid pitch step of the rigid checks: 0.1 deg about the leading edge, the pulse's ramp
+PITCH_STEP = {"kind": "linear_ramp", "w_max": math.radians(0.1), "a": 100.0, "t1": 0.05,
+              "t2": 0.06}  # fmt: skip
+
+
+def pitch_step_cases(config: Mapping, mach: float, t_end: float, dt_output: float):
+    """(base-flow case, forced case) of the pitch step about the leading edge (`PITCH_STEP`,
+    held to ``t_end``) on the campaign's grid, body and numerics: the rigid response every
+    model of a deflecting wing contains (`benchmarks/pitch_step.py`, tests/test_rigid.py)."""
+    base = baseflow_case(config, mach)
+    base["body"]["pitch_axis"] = 0.0
+    forced = copy.deepcopy(base)
+    forced["inputs"] = {"pitch": dict(PITCH_STEP)}
+    forced["time"] = {**{k: v for k, v in base["time"].items() if k != "dt_output"},
+                      "t_end": t_end, "dt_output": dt_output}  # fmt: skip
+    forced["baseflow"] = {"local_time_step": base["baseflow"]["local_time_step"]}
+    return base, forced
 
 
 def pulse_case(config: Mapping, mach: str | float, label: str, grid: Mapping | None = None) -> dict:
