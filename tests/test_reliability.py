@@ -1,5 +1,6 @@
-"""What happens when the machine fails a run: a full disk (a small tmpfs mounted by the test,
-where it runs as root and may mount; skipped with the reason elsewhere)."""
+"""What happens when the machine fails a run or a file is damaged: a full disk (a small tmpfs
+mounted by the test, where it runs as root and may mount; skipped with the reason elsewhere),
+and model files a later stage reads (the DNS's own files: tests/test_dns_run.py)."""
 
 from __future__ import annotations
 
@@ -49,3 +50,36 @@ def test_a_full_disk_fails_clearly_and_keeps_the_previous_output(small_disk):
         assert str(path) in str(err.value)
     assert nc.read_bytes() == before
     assert sorted(p.name for p in small_disk.iterdir()) == ["out.nc"]
+
+
+@pytest.mark.parametrize("how", ["truncated", "random", "nan", "foreign"])
+def test_a_damaged_model_file_is_refused_naming_the_file(tmp_path, how):
+    """`rom.load_model` on a truncated file, random bytes, a NaN coefficient or a netCDF file
+    of another kind: a DataFileError naming the file, never a netCDF or KeyError traceback."""
+    from flexwing import rom
+    from flexwing.model import PulseModel
+    from flexwing.ncio import DataFileError
+
+    model = PulseModel(
+        A=-np.eye(2), B=np.ones((2, 1)), C=np.ones((1, 2)), C_W=2.0, C_Wdot=-6.0, C_Wddot=0.0,
+        hsv=np.ones(2), order=2, order_reason="test", diagnostics={}, input="mode1",
+    )  # fmt: skip
+    path = tmp_path / "model.nc"
+    rom.save_model(model, path)
+    data = path.read_bytes()
+    rng = np.random.default_rng(1)
+    if how == "truncated":
+        path.write_bytes(data[: len(data) // 2])
+    elif how == "random":
+        path.write_bytes(rng.bytes(len(data)))
+    else:
+        with xr.open_dataset(path) as ds:
+            ds = ds.load()
+        if how == "nan":
+            ds["m0_C_W"] = ds["m0_C_W"] * np.nan
+        else:
+            ds = xr.Dataset({"x": ("n", np.arange(3.0))})
+        path.unlink()
+        ds.to_netcdf(path)
+    with pytest.raises(DataFileError, match="model.nc"):
+        rom.load_model(path)
