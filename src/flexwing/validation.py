@@ -641,7 +641,7 @@ def gust_plunge_equivalence(t, cl_gust, v_gust, plunge) -> dict:
     cl_eq = _plunge_prediction(plunge, t, -v)
     h_dot_sears = sears_equivalent_rate(t, v)
     cl_s = _plunge_prediction(plunge, t, h_dot_sears)
-    # theory against theory: the gust's lift is 2 pi C_L(Sears) and the plain equivalent's
+    # theory against theory: the gust's lift is 2 pi S(k) v and the plain equivalent's
     # Theodorsen's, both for the same v at mid-chord (the quasi-steady 2 pi in each)
     theory_gust = _filtered(t, v, lambda w: 2 * math.pi * sears(w / 2), 2 * math.pi)
     theory_plain = _filtered(t, v, lambda w: -theodorsen_lift("plunge", w) / (1j * w),
