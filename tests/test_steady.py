@@ -395,11 +395,12 @@ def test_converged_profiles_plate_gives_the_converged_steady_lift(label, tmp_pat
     """Issue 20, section 4: the converged profile's plate (config/converged.yaml: the BDIM kernel
     1.5 cells wide) on its grid (the lean s2, 207 x 166) holds modes 1-3 within 1 % of the
     grid-converged band of the 0.9 % plate. Reference: the four-grid lean study with the
-    default 2-cell kernel (LEAN_T09_CONVERGED; the kernel's half-width shrinks with the grid, so
-    both kernels share the limit). With 2 cells the same run gives mode 3 0.5103 (3.5 % above
-    the band, which this test catches); with 1.5 cells 0.4927 here and 0.4898 on s3, both in
-    the band (docs/validation.md, "The kernel width on the lean grids"). About 1.5 min per mode
-    on two threads."""
+    default 2-cell kernel in the lab frame (LEAN_T09_CONVERGED; the kernel's half-width shrinks
+    with the grid, so both kernels share the limit). In the lab frame with 2 cells the same run
+    gives mode 3 0.5103 (3.5 % above the band, which this test catches), with 1.5 cells 0.4927;
+    in the mapped frame, the profile's, 2.247 / 2.095 / 0.4834 (mode 3 at the tolerance's
+    edge, 0.99 x 0.488 = 0.4831; docs/dns.md, "The mapped frame"). 6-12 min per mode on two
+    threads."""
     config = campaign_config(ROOT / "config" / "converged.yaml")
     case = steady_case(config, "lean_t09", "l090_s2", label)
     assert case["body"]["kernel_width"] == 1.5
