@@ -19,11 +19,11 @@ gas: {prandtl: 0.72, gamma: 1.4}
 body: {thickness: 0.009, kernel_width: 1.5, pitch_axis: 0.25, bdim_order: 1, frame: mapped}
 
 # laptop grid of the paper's family (paper: extent 60, nx 409, ny 460, dx_min 0.001): 200 x 160
-# nodes over 30 c, dx_min 0.004 with a node on each edge (6-7 % stretching per cell), chosen
-# from the measured table of docs/validation.md ("Choosing the default grid"): pulse lift at
-# peak W_dot 0.914 / 0.906 of piston theory (modes 1 / 3), C_W 5 / 2 / 11 % below the
-# converged values, 19 min on 2 cores. The previous default (dx_min 0.015, explicit,
-# 8 min, C_W 20 / 8 / 43 % low) is the overlay config/coarse.yaml.
+# nodes over 30 c, dx_min 0.004 with a node on each edge (6-7 % stretching per cell), and the
+# BDIM kernel 1.5 cells wide, chosen from the measured tables of docs/validation.md ("Choosing
+# the default grid", "The kernel width on the default grid"): pulse lift at peak W_dot 0.916 /
+# 0.907 of piston theory (modes 1 / 3), C_W within 1.4 / 0.8 / 3.4 % of lean s2's, 10 min on 2
+# cores. The coarse grid (dx_min 0.015, explicit) is the overlay config/coarse.yaml.
 grid: {extent: 30.0, nx: 200, ny: 160, dx_min: 0.004, align_edges: true}
 
 # RKL2 super-time-stepping of the viscous terms: the step is the acoustic one (docs/dns.md)
