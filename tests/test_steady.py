@@ -295,16 +295,19 @@ def test_cli_steady_writes_the_file_and_prints_both_lifts(tmp_path, run_cli):
 
 
 def test_momentum_balance_refuses_a_body_outside_its_box():
-    """The control volume must enclose the body: a plate plunged out of the box is an error."""
-    from flexwing.dns import DivergenceError, validate_case
+    """The control volume must enclose the body: a plate plunged out of the box is an error. A
+    case cannot ask for it (|W| <= 0.1 c, dns.case.MAX_DEFLECTION), so the solver is built
+    from a valid case whose input is then moved out of the box (the library's own guard)."""
+    from flexwing.dns import CaseError, DivergenceError, validate_case
     from flexwing.dns.setup import build_solver
 
-    case = validate_case({**TINY_STEADY, "inputs": {"plunge": {"kind": "constant", "value": 0.6}}})
-    s = build_solver(case)
-    with pytest.raises(DivergenceError, match="control-volume box"):
-        s.momentum_balance()
+    with pytest.raises(CaseError, match="inputs.plunge"):
+        validate_case({**TINY_STEADY, "inputs": {"plunge": {"kind": "constant", "value": 0.6}}})
     case = validate_case({**TINY_STEADY, "inputs": {"plunge": {"kind": "constant", "value": 0.1}}})
     assert np.isfinite(build_solver(case).momentum_balance()).all()
+    case["inputs"]["plunge"]["value"] = 0.6
+    with pytest.raises(DivergenceError, match="control-volume box"):
+        build_solver(case).momentum_balance()
 
 
 # config/studies/consistent.yaml's four grids (s2-s5: 282 x 226 to 700 x 560; local steps, grid
