@@ -1,7 +1,7 @@
 """Physics (marker `physics`): plunge and pitch on the default campaign's grid, identified from
 their pulses as the workflow does, pass every rigid check (`validation.rigid_checks`): a held
 plunge carries no lift, the plunge rate's lift is -(pitch's lift slope + the base drag), and
-both lags agree with Theodorsen's within the stated tolerances. About 6 min on 2 cores."""
+both lags agree with Theodorsen's within the stated tolerances. About 5 min on 2 cores."""
 
 from __future__ import annotations
 
@@ -39,7 +39,7 @@ def test_pitch_step_on_the_default_grid_against_lean_s2(tmp_path, campaign_confi
     grid, against the same run on lean s2 (config/converged.yaml; its column of
     docs/results/rigid/pitch_step.csv, `benchmarks/pitch_step.py`): within 3 % over t = 1-20.
     The reference's own convergence: lean s2's held modes lie within 1 % of the four-grid
-    bands (docs/dns.md, "The mapped frame"). About 4 min on 2 cores."""
+    bands (docs/dns.md, "The mapped frame"). About 3 min on 2 cores."""
     from pathlib import Path
 
     import numpy as np
