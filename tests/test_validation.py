@@ -547,10 +547,14 @@ def test_incidence_equivalence_carries_the_drag_of_the_tilted_stream(theodorsen_
 
 def test_sears_corrected_plunge_of_theodorsens_plate_is_the_gusts_lift(theodorsen_models):
     """Reference: for Theodorsen's own plunge model (the 4-state C(k), within 0.1 % of the
-    exact one) the Sears-corrected prediction of a 6 c 1 - cos gust is the inviscid gust's
-    lift 2 pi S(k) v, to the fit's level (0.5 %); the plain equivalent h_dot = -v_g is off by
-    what theory puts between the two, 14 % for this gust (``theory_nrmse``), so a 10 %
-    acceptance on it could not be met by any correct DNS."""
+    exact one, identified from its pulse to within 1 % of Theodorsen's lift,
+    test_rigid_checks_pass_on_theodorsens_lift...) the Sears-corrected prediction of a 6 c
+    1 - cos gust is the inviscid gust's lift 2 pi S(k) v, to 0.5 % (half that identification
+    bound); the plain equivalent h_dot = -v_g is off by what theory puts between the two
+    (``theory_nrmse``, the same norm of the same difference: 2 %), 14 % for this gust, so a
+    10 % acceptance on it could not be met by any correct DNS. The bracket 12-16 % is set
+    around R. T. Jones's exponential Wagner and Kussner functions, which give 17 % (with their
+    own few-percent error), an independent estimate of that number."""
     import math
 
     from flexwing.dns.boundaries import Gust

@@ -483,8 +483,9 @@ def test_gust_plunge_script_compares_the_gust_with_the_plunge_model(tmp_path, th
     assert row["nrmse"] <= nrmse_bound
     assert row["peak_ratio"] == pytest.approx(1.0, abs=peak_bound)
     assert row["t_peak_dns"] == pytest.approx(row["t_peak_plunge"], abs=dt)
-    # the Sears-corrected prediction departs from this record by what theory puts between a
-    # gust and its plain plunge equivalent (the record is the latter), and is judged on it
+    # the Sears-corrected prediction departs from this record (the plain equivalent's lift) by
+    # what theory puts between a gust and its plain plunge equivalent: the same difference
+    # over the other lift's norm, which differ by the peak ratio (< 10 %); judged on it
     assert row["nrmse_sears"] == pytest.approx(row["theory_nrmse"], rel=0.1)
     assert row["pass"] == (row["nrmse_sears"] <= row["tolerance_sears"])
     # the record is the gust's: its velocity at mid-chord, as the script reads it
