@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import os
 import subprocess
+import sys
 
 import numpy as np
 import pandas as pd
@@ -83,3 +84,52 @@ def test_a_damaged_model_file_is_refused_naming_the_file(tmp_path, how):
         ds.to_netcdf(path)
     with pytest.raises(DataFileError, match="model.nc"):
         rom.load_model(path)
+
+
+def _snakemake_cmd(workdir):
+    from test_workflow_e2e import CONFIGS, ROOT
+
+    return [sys.executable, "-m", "snakemake", "--snakefile", str(ROOT / "Snakefile"),
+            "--directory", str(workdir), "--cores", "2", "--configfile", *CONFIGS]  # fmt: skip
+
+
+def _dns_lift(workdir):
+    out = {}
+    for path in sorted((workdir / "results" / "dns").rglob("*.nc")):
+        with xr.open_dataset(path) as ds:
+            if "cl" in ds:
+                out[str(path.relative_to(workdir))] = ds["cl"].values.copy()
+    return out
+
+
+@pytest.mark.fuzz
+def test_snakemake_killed_three_times_then_rerun_gives_the_uninterrupted_results(tmp_path):
+    """The tiny campaign's `snakemake` SIGKILLed with its jobs (the process group) at three
+    seeded random instants; after each, `snakemake --unlock` (the lock a killed Snakemake
+    leaves) and the same command again: the final DNS lift of every run equals an
+    uninterrupted campaign's to the bit. A second `snakemake` started while one runs in the
+    directory is refused by the lock. About 2 min."""
+    import random
+    import signal
+    import time
+
+    ref, work = tmp_path / "ref", tmp_path / "killed"
+    subprocess.run(_snakemake_cmd(ref), check=True, capture_output=True, timeout=900)
+    rng = random.Random(20261224)
+    for k in range(3):
+        cmd = _snakemake_cmd(work)
+        proc = subprocess.Popen(cmd, start_new_session=True, stdout=subprocess.DEVNULL,
+                                stderr=subprocess.DEVNULL)  # fmt: skip
+        time.sleep(rng.uniform(8.0, 20.0))
+        if k == 0:  # while it runs: a second invocation is refused
+            second = subprocess.run(cmd, capture_output=True, text=True, timeout=300)
+            assert second.returncode != 0 and "LockException" in second.stdout + second.stderr
+        os.killpg(proc.pid, signal.SIGKILL)
+        proc.wait()
+        subprocess.run([*cmd, "--unlock"], check=True, capture_output=True, timeout=300)
+    final = subprocess.run(_snakemake_cmd(work), capture_output=True, text=True, timeout=900)
+    assert final.returncode == 0, final.stderr[-3000:]
+    got, want = _dns_lift(work), _dns_lift(ref)
+    assert got.keys() == want.keys() and want
+    for key in want:
+        np.testing.assert_array_equal(got[key], want[key], err_msg=key)
