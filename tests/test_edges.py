@@ -61,6 +61,9 @@ EDGES = [(s, k, v) for s, k, spec in _numeric_leaves() for v in _edges(spec)]
 AMPLITUDES = [("inputs", "mode1", w) for w in (0.1, -0.1, 0.1000001, 0.5, HUGE, -HUGE)]
 AMPLITUDES += [("inputs", "pitch", a) for a in (0.2, 0.2000001, HUGE)]
 EDGES += AMPLITUDES
+# the grid's node count, which the memory bounds (dns.case.MAX_NODES): the config schema lets
+# nx and ny reach 20 000 each
+EDGES += [("grid", "nx", 20000)]
 
 
 @pytest.mark.parametrize("section, key, value", EDGES, ids=[f"{s}.{k}={v:g}" for s, k, v in EDGES])
@@ -68,6 +71,8 @@ def test_each_edge_is_refused_naming_its_key_or_runs_100_steps(section, key, val
     case = copy.deepcopy(SMALL)
     if section == "inputs":  # the ramp of SMALL's input to the amplitude `value`
         case["inputs"] = {key: {**SMALL["inputs"]["mode1"], "w_max": value}}
+    elif (section, key, value) == ("grid", "nx", 20000):
+        case["grid"].update(nx=20000, ny=20000, extent=60.0, dx_min=1e-3)
     else:
         case.setdefault(section, {})[key] = value
     try:

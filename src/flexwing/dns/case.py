@@ -322,6 +322,12 @@ def validate_case(case: dict) -> dict:
             "case key 'numerics.filter_time': a filter time scale needs numerics.step_independent"
         )
     ey = g["extent_y"] or g["extent"]
+    if g["nx"] * g["ny"] > MAX_NODES:
+        raise CaseError(
+            f"case key 'grid.nx': nx * ny = {g['nx'] * g['ny']:.3g} nodes, above {MAX_NODES:.0e} "
+            f"(about {BYTES_PER_NODE * MAX_NODES / 2**30:.0f} GiB; the solver holds about "
+            f"{BYTES_PER_NODE / 1e3:.0f} kB a node)"
+        )
     if g["dx_min"] * (g["nx"] - 1) > g["extent"] * 1.0000001 and g["nx"] > 0:
         raise CaseError("case key 'grid.dx_min': nx * dx_min exceeds grid.extent")
     if g["dx_min"] * (g["ny"] - 1) > ey * 1.0000001:
@@ -346,6 +352,11 @@ def validate_case(case: dict) -> dict:
         check_fixed_dt(data)
     return data
 
+
+#: the solver's memory, measured: 263 MB resident for 200 x 160 nodes, 200 MB of it the
+#: interpreter and the compiled kernels; a grid is bounded so that a case fits a 24 GiB machine
+BYTES_PER_NODE = 2000
+MAX_NODES = 10_000_000
 
 #: the largest deflection a case may ask for: |W| in chords for the modes and plunge (the
 #: mapped frame's columns and the linear models are for small deflections; the solver diverges
