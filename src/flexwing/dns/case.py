@@ -340,7 +340,8 @@ def validate_case(case: dict) -> dict:
     n = data["numerics"]
     if 2 * n["sponge_width"] >= min(g["extent"], ey) - 1.0:
         raise CaseError("case key 'numerics.sponge_width': sponges would cover the plate")
-    _check_sponge_rate(data, _checked_grid(data))
+    grid = _checked_grid(data)
+    _check_sponge_rate(data, grid)
     tm = data["time"]
     if tm["dt_output"] > tm["t_end"]:
         raise CaseError("case key 'time.dt_output': larger than time.t_end")
@@ -349,7 +350,7 @@ def validate_case(case: dict) -> dict:
     if tm["t_fine"] > tm["t_end"]:
         raise CaseError("case key 'time.t_fine': beyond time.t_end")
     if tm["dt"] is not None:
-        check_fixed_dt(data)
+        check_fixed_dt(data, grid)
     return data
 
 
@@ -455,9 +456,11 @@ def stability_limit(case: dict, grid=None) -> float:
     return min(CFL_LIMIT / ra, FOURIER_LIMIT / rv)
 
 
-def check_fixed_dt(case: dict) -> None:
+def check_fixed_dt(case: dict, grid=None) -> None:
+    """Refuse a fixed time.dt above the free stream's stability limit on the case's grid
+    (``grid``: that grid, when the caller has built it)."""
     dt = case["time"]["dt"]
-    lim = stability_limit(case)
+    lim = stability_limit(case, grid)
     if dt > lim:
         raise CaseError(
             f"case key 'time.dt': {dt:.3e} is above the stability limit {lim:.3e} of this grid "
