@@ -155,3 +155,16 @@ def test_response_dataset_follows_dns_contract(m1):
     assert dict(ds.sizes) == {"time": 201, "input": 1}
     assert ds["W"].dims == ("input", "time") and ds["cl"].dims == ("time",)
     assert ds.attrs["mach"] == 0.2 and list(ds["input"].values) == ["mode1"]
+
+
+def test_rhp_zeros_one_test_for_every_table():
+    """One right-half-plane test (lti.rhp_zeros) behind control_facts, the reduction table and
+    rom_summary: Re z > 1e-9 max(1, |z|); a zero on the imaginary axis up to pencil round-off
+    is not counted, the bare Re z > 0 (tol 0) counts it."""
+    z = np.array([2.0 + 0j, -1.0 + 3j, 1e-13 + 5j, 0.5 - 0.5j, -1e-12 + 0j])
+    np.testing.assert_array_equal(lti.rhp_zeros(z), [2.0, 0.5 - 0.5j])
+    np.testing.assert_array_equal(lti.rhp_zeros(z, tol=0.0), [2.0, 1e-13 + 5j, 0.5 - 0.5j])
+    assert lti.rhp_zeros([]).size == 0
+    from flexwing.validation import _rhp
+
+    assert _rhp([[2.0, 0.0], [1e-13, 5.0], -1.0]) == [2.0 + 0j]

@@ -20,6 +20,7 @@ import xarray as xr
 
 from .discrete import DiscreteLTI
 from .disturbance import GustLiftModel
+from .lti import RHP_TOL, rhp_zeros
 from .maneuvers import Commanded
 from .model import PulseModel
 from .rom import Rom, combine, frequency_response, relative_l2_error
@@ -70,7 +71,7 @@ def transmission_zeros(model: PulseModel) -> np.ndarray:
 def control_facts(
     model: PulseModel | Rom,
     *,
-    rhp_tol: float = 1e-9,
+    rhp_tol: float = RHP_TOL,
     delay_tol: float = 0.05,
     omega_hf: float | None = None,
 ) -> dict:
@@ -93,7 +94,7 @@ def control_facts(
         raise ValueError(f"control_facts takes a PulseModel or Rom, got {type(model).__name__}")
     poles = np.linalg.eigvals(model.A) if model.order else np.zeros(0, complex)
     zeros = transmission_zeros(model)
-    rhp = zeros[zeros.real > rhp_tol * np.maximum(1.0, np.abs(zeros))]
+    rhp = rhp_zeros(zeros, rhp_tol)
     D = model.D_wdot
     if model.C_Wddot != 0.0:
         hf_coef, hf_pow = model.C_Wddot, 2

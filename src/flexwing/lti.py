@@ -3,6 +3,7 @@
 - :func:`lsim_foh`: states of x' = A x + B u from rest, u linear between samples (first-order
   hold), exact on any grid.
 - :func:`wrap_degrees`: the one phase wrap of the project, degrees to (-180, 180].
+- :func:`rhp_zeros`: the one test of a zero in the open right half-plane.
 
 This module imports nothing of the project.
 """
@@ -13,7 +14,7 @@ import numpy as np
 from scipy import linalg as sla
 from scipy.signal import lfilter
 
-__all__ = ["MIN_RUN", "lsim_foh", "wrap_degrees"]
+__all__ = ["MIN_RUN", "RHP_TOL", "lsim_foh", "rhp_zeros", "wrap_degrees"]
 
 
 # --------------------------------------------------------------------------- LTI integration
@@ -119,3 +120,17 @@ def wrap_degrees(deg):
     w = 180.0 - np.mod(180.0 - np.asarray(deg, dtype=float), 360.0)
     w = np.where(w == -180.0, 180.0, w)
     return w if w.ndim else float(w)
+
+
+RHP_TOL = 1e-9  # a zero counts as right half-plane when Re z > RHP_TOL max(1, |z|)
+
+
+def rhp_zeros(zeros, tol: float = RHP_TOL) -> np.ndarray:
+    """The zeros (complex array, order kept) with Re z > ``tol`` max(1, |z|).
+
+    The relative margin keeps a zero on the imaginary axis up to the round-off of a pencil
+    eigenvalue solve (about 1e-12 |z| for these well-scaled models) out of the right
+    half-plane; ``tol`` = 0 is the bare test Re z > 0.
+    """
+    z = np.asarray(zeros, dtype=complex).ravel()
+    return z[z.real > tol * np.maximum(1.0, np.abs(z))]

@@ -23,7 +23,7 @@ import scipy.linalg as sla
 import xarray as xr
 
 from .control import transmission_zeros
-from .lti import wrap_degrees
+from .lti import rhp_zeros, wrap_degrees
 from .model import PulseModel
 from .rom import frequency_response, relative_l2_error, simulate
 
@@ -140,7 +140,7 @@ def reduction_table(
             row["bode_mag_err_max"] = float(np.max(np.abs(dmag / mag - 1.0)))
             row["bode_phase_err_deg_max"] = float(np.max(np.abs(wrap_degrees(dph - ph))))
         z = transmission_zeros(m)
-        rhp = z[z.real > 1e-9 * np.maximum(1.0, np.abs(z))]
+        rhp = rhp_zeros(z)
         row["n_rhp_zeros"] = int(rhp.size)
         row["rhp_zeros"] = " ".join(f"{complex(v):.4g}" for v in rhp)
         rows.append(row)

@@ -30,7 +30,7 @@ from scipy.optimize import brentq
 
 from . import rom
 from .labels import mode_number
-from .lti import wrap_degrees
+from .lti import rhp_zeros, wrap_degrees
 from .maneuvers import base_frequency, maneuver_from_dict
 from .provenance import provenance_attrs
 from .theory import gust_over_plunge, piston_theory_D_wdot, sears, theodorsen_lift
@@ -678,7 +678,7 @@ def _complex_values(values) -> list[complex]:
 
 
 def _rhp(zeros) -> list[complex]:
-    return [z for z in _complex_values(zeros) if z.real > 0]
+    return [complex(z) for z in rhp_zeros(_complex_values(zeros))]
 
 
 def _fmt_list(values, fmt="{:.6g}") -> str:
