@@ -412,3 +412,33 @@ def test_refine_jacobian_matches_finite_differences():
     tol = 1e-6 * (1e-6 + np.linalg.norm(p))
     np.testing.assert_allclose(np.sort_complex(res.lam), np.sort_complex(lam), rtol=tol)
     assert res.cost < 1e-6 * res.cost0
+
+
+# ------------------------------------------------------------------------------- the options
+def test_options_are_the_defaults_with_the_named_ones_replaced():
+    from flexwing.sysid import IdentifyOptions
+
+    assert IdentifyOptions.build() == IdentifyOptions()
+    assert IdentifyOptions.build(refine=False, dt_era=0.01) == IdentifyOptions(
+        refine=False, dt_era=0.01
+    )
+    base = IdentifyOptions(refine=False)
+    assert IdentifyOptions.build(base, hankel_size=80) == IdentifyOptions(
+        refine=False, hankel_size=80
+    )
+
+
+def test_an_unknown_option_is_refused_by_name():
+    with pytest.raises(TypeError, match="unknown option 'hankle_size'"):
+        identify_pulse(None, hankle_size=80)
+
+
+def test_an_options_object_identifies_as_its_keywords(pulse_grid, paper_pulse):
+    from flexwing.sysid import IdentifyOptions
+
+    ds = pulse_data(pitch_truth(), "pitch", pulse_grid, paper_pulse)
+    by_keywords = identify_pulse(ds, refine=False, max_order=8)
+    by_object = identify_pulse(ds, options=IdentifyOptions(refine=False), max_order=8)
+    for name in ("A", "B", "C"):
+        np.testing.assert_array_equal(getattr(by_object, name), getattr(by_keywords, name))
+    assert (by_object.C_W, by_object.C_Wdot) == (by_keywords.C_W, by_keywords.C_Wdot)

@@ -33,7 +33,7 @@ Procedure (paper "System Identification", made precise), for one input k:
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, fields, replace
 from typing import NamedTuple
 
 import numpy as np
@@ -53,119 +53,96 @@ __all__ = ["IdentifyOptions", "identify_pulse"]
 
 @dataclass(frozen=True)
 class IdentifyOptions:
-    """The keyword options of :func:`identify_pulse`, grouped by the step that uses them.
+    """The options of :func:`identify_pulse` and their defaults (the only ones), grouped by
+    the step that uses them.
 
-    Built by :func:`identify_pulse` from its keyword arguments (their defaults are the only
-    ones; see its docstring for their meaning).
+    Pulse checks and C_W (steps 1-2): ``min_pulse_samples``, output samples needed above half
+    the W_dot peak; ``settle_tol``/``tail_fraction``, the settling check.
+
+    ERA grid and Hankel matrix (step 3): ``dt_era``, the ERA step (default: the coarsest
+    output spacing after the pulse; it may not be finer than the data there), and
+    ``max_era_samples``, the most samples of the ERA record (its step grows to fit);
+    ``era_t_max``, the last time given to ERA (default: where the transient sinks into the
+    noise, block means below ``noise_snr`` standard errors; the whole record for noise-free
+    data); ``hankel_size``/``n_dense``: lag blocks of the Hankel matrix.
+
+    ERA orders (step 3): over orders 1..``max_order`` with hsv/hsv_1 > ``hsv_tol``, the one
+    minimising RSS/s^2 + ``order_penalty`` r ln N (RSS: squared misfit of the N ERA samples;
+    s^2: noise variance from the tail fit plus (``order_tol`` ||Y||)^2 / N). At an order,
+    modes that are unstable, slower than the record after the pulse (a C_W bias) or without
+    a real continuous counterpart are dropped if they carry under ``drop_tol`` of the
+    response, else that order is rejected.
+
+    Output fit (step 4): ``added_mass``/``added_mass_tol``, see
+    :func:`flexwing.sysid.coefficients.fit_output`.
+
+    Pole refinement and order choice (step 5): ``refine``, refine the poles by output error on
+    the whole record (False: ERA's poles, ERA's order choice). ``order_slack``: the order is
+    the smallest whose refined misfit is within (1 + order_slack) x the best (unless noise
+    dominates the misfit: then ERA's order). ``fast_seed``: each order is also tried with one
+    more real pole at -fast_seed / pulse width (0: not). ``refine_max_nfev``: iterations per
+    refinement (default 10 per pole parameter); ``refine_max_samples``: samples the
+    refinement uses (every one up to half of them after the pulse, the tail strided).
     """
 
     # pulse checks and C_W (steps 1-2)
-    min_pulse_samples: int
-    settle_tol: float
-    tail_fraction: float
+    min_pulse_samples: int = 3
+    settle_tol: float = 0.01
+    tail_fraction: float = 0.1
     # ERA grid and Hankel matrix (step 3)
-    dt_era: float | None
-    max_era_samples: int
-    noise_snr: float
-    era_t_max: float | None
-    hankel_size: int
-    n_dense: int
+    dt_era: float | None = None
+    max_era_samples: int = 200_000
+    noise_snr: float = 4.0
+    era_t_max: float | None = None
+    hankel_size: int = 150
+    n_dense: int = 50
     # ERA orders (step 3)
-    max_order: int
-    hsv_tol: float
-    order_penalty: float
-    order_tol: float
-    drop_tol: float
+    max_order: int = 20
+    hsv_tol: float = 1e-7
+    order_penalty: float = 2.0
+    order_tol: float = 1e-6
+    drop_tol: float = 0.02
     # output fit (step 4)
-    added_mass: str | float
-    added_mass_tol: float
+    added_mass: str | float = "auto"
+    added_mass_tol: float = 0.01
     # pole refinement and order choice (step 5)
-    refine: bool
-    refine_max_nfev: int | None
-    order_slack: float
-    refine_max_samples: int
-    fast_seed: float
+    refine: bool = True
+    refine_max_nfev: int | None = None
+    order_slack: float = 3.0
+    refine_max_samples: int = 4000
+    fast_seed: float = 2.0
+
+    @classmethod
+    def build(cls, options: IdentifyOptions | None = None, **overrides) -> IdentifyOptions:
+        """`options` (default: the defaults) with the named ones replaced; an unknown name is
+        a TypeError naming it and the known ones."""
+        known = [f.name for f in fields(cls)]
+        unknown = [k for k in overrides if k not in known]
+        if unknown:
+            raise TypeError(
+                f"identify_pulse: unknown option {unknown[0]!r} (the options: {', '.join(known)})"
+            )
+        return replace(options if options is not None else cls(), **overrides)
 
 
 def identify_pulse(
     ds: xr.Dataset,
     order: int | None = None,
     *,
-    dt_era: float | None = None,
-    hankel_size: int = 150,
-    n_dense: int = 50,
-    max_order: int = 20,
-    hsv_tol: float = 1e-7,
-    order_penalty: float = 2.0,
-    order_tol: float = 1e-6,
-    settle_tol: float = 0.01,
-    tail_fraction: float = 0.1,
-    added_mass: str | float = "auto",
-    added_mass_tol: float = 0.01,
-    max_era_samples: int = 200_000,
-    min_pulse_samples: int = 3,
-    noise_snr: float = 4.0,
-    drop_tol: float = 0.02,
-    era_t_max: float | None = None,
-    refine: bool = True,
-    refine_max_nfev: int | None = None,
-    order_slack: float = 3.0,
-    refine_max_samples: int = 4000,
-    fast_seed: float = 2.0,
+    options: IdentifyOptions | None = None,
+    **overrides,
 ) -> PulseModel:
     """Identify the eq. 5 model of one input from its DNS pulse response (paper eq. 7 input).
 
-    Options:
-    - ``order`` fixes the ERA order (an unstable or unresolved pole is then an error); else,
-      over ERA orders 1..``max_order`` with hsv/hsv_1 > ``hsv_tol``, the one minimising
-      RSS/s^2 + ``order_penalty`` r ln N (RSS: squared misfit of the N ERA samples; s^2: noise
-      variance from the tail fit plus (``order_tol`` ||Y||)^2 / N). At an order, modes that are
-      unstable, slower than the record after the pulse (a C_W bias) or without a real
-      continuous counterpart are dropped if they carry under ``drop_tol`` of the response,
-      else that order is rejected.
-    - ``dt_era``: ERA step (default: the coarsest output spacing after the pulse; it may not be
-      finer than the data there). ``hankel_size``/``n_dense``: lag blocks of the Hankel matrix.
-    - ``settle_tol``/``tail_fraction``: settling check; ``added_mass``/``added_mass_tol``: see
-      :func:`flexwing.sysid.coefficients.fit_output`.
-
-    ``min_pulse_samples``: output samples needed above half the W_dot peak.
-    ``era_t_max``: last time given to ERA (default: where the transient sinks into the noise,
-    block means below ``noise_snr`` standard errors; the whole record for noise-free data).
-
-    - ``refine``: refine the poles by output error on the whole record (step 5; False: ERA's
-      poles, ERA's order choice). ``order_slack``: the order is the smallest whose refined
-      misfit is within (1 + order_slack) x the best (unless noise dominates the misfit:
-      then ERA's order). ``fast_seed``: each order is also tried with one more real pole at
-      -fast_seed / pulse width (0: not). ``refine_max_nfev``: iterations per refinement
-      (default 10 per pole parameter); ``refine_max_samples``: samples the refinement uses
-      (every one up to half of them after the pulse, the tail strided).
+    ``order`` fixes the ERA order (an unstable or unresolved pole is then an error); else it
+    is chosen (steps 3 and 5). The other options are :class:`IdentifyOptions` (their meaning
+    and defaults): ``options`` (default: the defaults) with the keyword ``overrides`` on top,
+    e.g. ``identify_pulse(ds, dt_era=0.01, refine=False)``; an unknown name is a TypeError.
 
     Raises ValueError on data it cannot use (not settled, not a pulse, missing variables,
     sampling coarser than dt_era) and when no stable model is found.
     """
-    opts = IdentifyOptions(
-        min_pulse_samples=min_pulse_samples,
-        settle_tol=settle_tol,
-        tail_fraction=tail_fraction,
-        dt_era=dt_era,
-        max_era_samples=max_era_samples,
-        noise_snr=noise_snr,
-        era_t_max=era_t_max,
-        hankel_size=hankel_size,
-        n_dense=n_dense,
-        max_order=max_order,
-        hsv_tol=hsv_tol,
-        order_penalty=order_penalty,
-        order_tol=order_tol,
-        drop_tol=drop_tol,
-        added_mass=added_mass,
-        added_mass_tol=added_mass_tol,
-        refine=refine,
-        refine_max_nfev=refine_max_nfev,
-        order_slack=order_slack,
-        refine_max_samples=refine_max_samples,
-        fast_seed=fast_seed,
-    )
+    opts = IdentifyOptions.build(options, **overrides)
     rec = _pulse_record(ds, opts)
     grid = _era_grid(rec, opts)
     hankel = _era_hankel(grid, opts)
