@@ -6,7 +6,8 @@ Runge-Kutta update, filter), `reference` (plain-numpy right-hand side, the test 
 `boundaries` (sponge), `bdim` (bodies, kernel, blend), `forces` (lift and drag), `solver`
 (one time step, stability limits), `case` (case schema and checks), `setup` (case -> solver),
 `initial` (start from rest or from another grid's converged flow), `run` (base flow and forced
-runs, checkpoints, progress), `io` (netCDF output contract).
+runs), `checkpoint` (the run loops' checkpoints, wall clock and progress), `io` (netCDF output
+contract).
 """
 
 from .case import CaseError, load_case, validate_case

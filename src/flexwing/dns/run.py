@@ -11,13 +11,9 @@
                             (`momentum_balance_forces`); the body-kernel values are kept as
                             cl_kernel, cd_kernel.
 Both checkpoint every run.checkpoint_minutes to OUT.ckpt.npz and resume from it when started
-again with the same case (matched by hash); the continuation is bitwise identical.
-
-Test hooks (environment variables read when a run starts, for the kill-and-resume tests only;
-see `_CheckpointClock`): FLEXWING_TEST_CHECKPOINT_EVERY_STEPS=N checkpoints after every N
-solver steps instead of by wall time, FLEXWING_TEST_STOP_AFTER_CHECKPOINT=k makes the process
-SIGKILL itself right after its k-th checkpoint is written (FLEXWING_TEST_STOP_SIGNAL=SIGSTOP
-stops it there instead, for a test that kills it and its parent itself).
+again with the same case (matched by hash); the continuation is bitwise identical. The
+checkpoint, the wall clock across resumes and the progress lines are `dns.checkpoint`'s
+(`Checkpoint`, `Progress`), with the test hooks of the kill-and-resume tests.
 """
 
 from __future__ import annotations
@@ -25,28 +21,27 @@ from __future__ import annotations
 import hashlib
 import json
 import math
-import os
-import signal
-import sys
-import time as _time
 from pathlib import Path
+from typing import NamedTuple
 
 import numpy as np
 
 from ..discrete import DiscreteLTI, load_discrete
 from ..maneuvers import Commanded, maneuver_from_dict
-from ..ncio import DataFileError, write_netcdf_atomic
+from ..ncio import write_netcdf_atomic
 from . import shedding
 from .case import CaseError, case_hash, case_yaml, output_times, validate_case
+from .checkpoint import (
+    Checkpoint,
+    Progress,
+    checkpoint_file,
+    restore_solver,
+    say,
+    solver_state,
+)
 from .forces import CV_BOXES
 from .initial import state_from_file
-from .io import (
-    baseflow_dataset,
-    load_checkpoint,
-    read_baseflow,
-    run_dataset,
-    save_checkpoint,
-)
+from .io import baseflow_dataset, read_baseflow, run_dataset
 from .setup import build_solver
 from .solver import DivergenceError
 
@@ -78,107 +73,6 @@ def _march(case: dict) -> dict:
     """The part of `baseflow` that changes the march (not its stopping rule): local time
     stepping; empty for global steps, so that the keys of those runs are unchanged."""
     return {"baseflow": {"local_time_step": True}} if case["baseflow"]["local_time_step"] else {}
-
-
-class Progress:
-    """Progress lines on a text stream: step, time, dt, rate, ETA."""
-
-    def __init__(self, stream, every_s: float, cells: int, t_end: float, label: str):
-        self.stream = stream if stream is not None else sys.stderr
-        self.every = every_s
-        self.cells = cells
-        self.t_end = t_end
-        self.label = label
-        self.t_wall0 = _time.perf_counter()
-        self.last = self.t_wall0
-        self.steps0 = 0
-        self.t0 = None
-
-    def __call__(self, step: int, t: float, dt: float, extra: str = "", force: bool = False):
-        now = _time.perf_counter()
-        if self.t0 is None:
-            self.t0, self.steps0, self.t_wall0 = t, step, now
-        if not force and now - self.last < self.every:
-            return
-        self.last = now
-        el = max(now - self.t_wall0, 1e-9)
-        rate = (step - self.steps0) * self.cells / el
-        frac = (t - self.t0) / max(self.t_end - self.t0, 1e-300)
-        eta = el * (1 - frac) / frac if frac > 0 else float("nan")
-        self.stream.write(
-            f"[{self.label}] step {step:8d}  t {t:10.5f}/{self.t_end:g}  dt {dt:.3e}  "
-            f"{rate:.3e} cell-steps/s  ETA {eta:7.0f} s  {extra}\n"
-        )
-        self.stream.flush()
-
-
-class _CheckpointClock:
-    """When a run loop writes its periodic checkpoint: every run.checkpoint_minutes of wall time.
-
-    TEST HOOKS, read from the environment when the run starts (for the kill-and-resume tests,
-    which need a kill point that does not depend on the machine's speed; not for production):
-
-    ``FLEXWING_TEST_CHECKPOINT_EVERY_STEPS=N``
-        checkpoint once N solver steps have passed since the run (or its resume) started or
-        since the last checkpoint, in place of the wall-clock rule. A forced run checks after
-        every step, so its checkpoints fall on the steps N, 2N, ... after the start; the base
-        flow checks at its residual checks (baseflow.check_every), the first one >= N steps on.
-    ``FLEXWING_TEST_STOP_AFTER_CHECKPOINT=k``
-        right after the k-th periodic checkpoint this process wrote is on disk, the process
-        sends itself ``FLEXWING_TEST_STOP_SIGNAL`` (default SIGKILL: a kill at a known step;
-        SIGSTOP: it halts there, for a test that then kills it and whatever started it).
-    """
-
-    def __init__(self, minutes: float, step: int):
-        env = os.environ
-        self.seconds = 60.0 * minutes
-        self.every_steps = int(env.get("FLEXWING_TEST_CHECKPOINT_EVERY_STEPS", "0") or 0)
-        self.stop_after = int(env.get("FLEXWING_TEST_STOP_AFTER_CHECKPOINT", "0") or 0)
-        self.stop_signal = getattr(signal, env.get("FLEXWING_TEST_STOP_SIGNAL", "SIGKILL"))
-        self.written_count = 0
-        self.last_step = step
-        self.last_wall = _time.perf_counter()
-
-    def due(self, step: int) -> bool:
-        if self.every_steps > 0:
-            return step - self.last_step >= self.every_steps
-        return _time.perf_counter() - self.last_wall > self.seconds
-
-    def written(self, step: int) -> None:
-        """Record a periodic checkpoint just written at solver step `step`."""
-        self.last_step = step
-        self.last_wall = _time.perf_counter()
-        self.written_count += 1
-        if self.stop_after and self.written_count == self.stop_after:
-            os.kill(os.getpid(), self.stop_signal)
-
-
-def _say(log, text: str) -> None:
-    stream = log if log is not None else sys.stderr
-    stream.write(text + "\n")
-    stream.flush()
-
-
-def _checkpoint(ckpt: Path, key: str, log) -> dict | None:
-    """The checkpoint at ``ckpt`` if it is this run's (``key``) and sound, else None: a
-    damaged one (its digest does not match), one of an older format or another run's is
-    reported and the run starts afresh (the next save replaces it); it never resumes from a
-    state it cannot vouch for."""
-    if not ckpt.exists():
-        return None
-    try:
-        c = load_checkpoint(ckpt)
-    except DataFileError as err:
-        _say(log, f"{err}: starting afresh")
-        return None
-    if str(c.get("key")) != key:
-        _say(log, f"checkpoint {ckpt} is another run's: starting afresh")
-        return None
-    return c
-
-
-def _checkpoint_path(out: Path, checkpoint_path) -> Path:
-    return Path(checkpoint_path) if checkpoint_path else out.with_name(out.name + ".ckpt.npz")
 
 
 def _common_attrs(case: dict, solver) -> dict:
@@ -258,63 +152,98 @@ def run_steady(case: dict, out, *, log=None, checkpoint_path=None, initial=None)
 
 
 def _converge(case: dict, out: Path, *, static: bool, log, checkpoint_path, initial=None):
-    ckpt = _checkpoint_path(out, checkpoint_path)
+    """The residual-driven march of `run_baseflow` and `run_steady`: start or resume, march
+    to the residual tolerance, probe its stability (baseflow.probe_time), write the file."""
     solver = build_solver(case, with_inputs=static)
-    bf = case["baseflow"]
-    # the march's identity: not its stopping rule (baseflow.*), so that a run stopped at
-    # baseflow.t_max continues when started again with a larger one, as its error says
-    key = (
-        _baseflow_key(case)
-        if not static
-        else case_hash({**case, "run": {}, "baseflow": {}, **_march(case)})
-    )
-    local = case["baseflow"]["local_time_step"]
-    hist = {"time": [], "residual": [], "cl": [], "cd": []}
-    if static:  # the reported steady lift, watched as it settles
-        hist["cl_cv"] = []
-    wall_before = 0.0
-    start = {"initial_state": "impulsive start"}
-    c = _checkpoint(ckpt, key, log)
-    if c is not None:
-        solver.q[:] = c["q"]
-        solver.t, solver.step_count = float(c["t"]), int(c["step"])
-        wall_before = float(c["wall"])
-        for k in hist:
-            hist[k] = list(c["h_" + k]) if "h_" + k in c else [math.nan] * len(c["h_time"])
-        _say(log, f"resumed from checkpoint {ckpt} at step {solver.step_count}, t = {solver.t:.6g}")
-        if "start" in c:  # how the checkpointed march began
-            start = json.loads(str(c["start"]))
+    ckpt = Checkpoint(checkpoint_file(out, checkpoint_path), _converge_key(case, static), log)
+    march = _Convergence(case, solver, static)
+    ckpt.resume(march.restore)
     if not solver.step_count:
+        march.begin(initial, log)
+    label = "steady" if static else "baseflow"
+    prog = Progress.of_run(case, solver, log, case["baseflow"]["t_max"], label)
+    ckpt.start(case["run"]["checkpoint_minutes"], solver.step_count)
+    march.run(out, ckpt, prog)
+    prog(solver.step_count, solver.t, 0.0, f"converged, residual {march.residual:.2e}", force=True)
+    probe = _probe(solver, case, out, log) if case["baseflow"].get("probe_time") else {}
+    ds = _converged_dataset(case, solver, march, ckpt.wall(), probe)
+    write_netcdf_atomic(ds, out)
+    ckpt.discard()
+    return ds
+
+
+def _converge_key(case: dict, static: bool) -> str:
+    """The march's identity: not its stopping rule (baseflow.*), so that a run stopped at
+    baseflow.t_max continues when started again with a larger one, as its error says."""
+    if not static:
+        return _baseflow_key(case)
+    return case_hash({**case, "run": {}, "baseflow": {}, **_march(case)})
+
+
+class _Convergence:
+    """The state of a residual-driven march: the solver, the history of the residual checks
+    (time, residual, cl, cd; cl_cv for a steady run, the reported lift watched as it
+    settles), how the march began (`start`) and the latest residual."""
+
+    def __init__(self, case: dict, solver, static: bool):
+        self.case, self.solver, self.static = case, solver, static
+        self.bf = case["baseflow"]
+        self.local = self.bf["local_time_step"]
+        self.hist = {"time": [], "residual": [], "cl": [], "cd": []}
+        if static:
+            self.hist["cl_cv"] = []
+        self.start = {"initial_state": "impulsive start"}
+        self.residual = math.inf
+
+    def restore(self, c: dict) -> None:
+        restore_solver(self.solver, c)
+        for k in self.hist:
+            n = len(c["h_time"])
+            self.hist[k] = list(c["h_" + k]) if "h_" + k in c else [math.nan] * n
+        if "start" in c:  # how the checkpointed march began
+            self.start = json.loads(str(c["start"]))
+
+    def state(self) -> dict:
+        return dict(
+            start=np.array(json.dumps(self.start)),
+            **solver_state(self.solver),
+            **{"h_" + k: np.array(v, dtype=float) for k, v in self.hist.items()},
+        )
+
+    def begin(self, initial, log) -> None:
+        """The first state: the flow file `initial` on this grid, else the impulsive start."""
+        solver = self.solver
         if initial is not None:
-            q0, start = state_from_file(initial, solver.grid, solver.gas)
+            q0, self.start = state_from_file(initial, solver.grid, solver.gas)
             solver.q[:] = q0
-            _say(log, f"starting from {start['initial_state']} ({start['initial_grid']})")
+            say(log, f"starting from {self.start['initial_state']} ({self.start['initial_grid']})")
         solver.apply_body(solver.q, 0.0)
-    prog = Progress(
-        log,
-        case["run"]["progress_seconds"],
-        solver.grid.nx * solver.grid.ny,
-        bf["t_max"],
-        "steady" if static else "baseflow",
-    )
-    wall0 = _time.perf_counter()
-    clock = _CheckpointClock(case["run"]["checkpoint_minutes"], solver.step_count)
-    q_prev = solver.q.copy()
-    t_prev = solver.t
-    scale = np.array([1.0, 1.0, 1.0, solver.gas.p_inf])[:, None, None]
-    residual = float(hist["residual"][-1]) if hist["residual"] else math.inf
-    interior = (slice(None), slice(2, -2), slice(2, -2))
-    while residual > bf["residual_tol"]:
-        if solver.t >= bf["t_max"]:
-            save_checkpoint(ckpt, **_bf_state(solver, key, hist, wall_before, wall0, start))
-            raise ConvergenceError(
-                f"base flow not converged by t = {solver.t:.4g} (baseflow.t_max): residual "
-                f"{residual:.3e} > baseflow.residual_tol {bf['residual_tol']:.1e}; state kept "
-                f"in {ckpt}: raise baseflow.t_max and run again to continue"
-            )
-        t_check = t_prev + bf["check_every"]
+
+    def run(self, out: Path, ckpt: Checkpoint, prog: Progress) -> None:
+        """March, checking the residual every baseflow.check_every, until it is below
+        baseflow.residual_tol; at baseflow.t_max keep the state and raise ConvergenceError."""
+        solver, bf, hist = self.solver, self.bf, self.hist
+        q_prev, t_prev = solver.q.copy(), solver.t
+        self.residual = float(hist["residual"][-1]) if hist["residual"] else math.inf
+        while self.residual > bf["residual_tol"]:
+            if solver.t >= bf["t_max"]:
+                ckpt.save(**self.state())
+                raise ConvergenceError(
+                    f"base flow not converged by t = {solver.t:.4g} (baseflow.t_max): residual "
+                    f"{self.residual:.3e} > baseflow.residual_tol {bf['residual_tol']:.1e}; state "
+                    f"kept in {ckpt.path}: raise baseflow.t_max and run again to continue"
+                )
+            self._advance(t_prev + bf["check_every"], prog)
+            self.residual = self._residual(q_prev, t_prev)
+            self._record(out)
+            q_prev[:] = solver.q
+            t_prev = solver.t
+            ckpt.save_if_due(solver.step_count, self.state)
+
+    def _advance(self, t_check: float, prog: Progress) -> None:
+        solver = self.solver
         while solver.t < t_check - 1e-12:
-            if local:  # every node at its own stable step; solver.t is the body's time
+            if self.local:  # every node at its own stable step; solver.t is the body's time
                 dt, tau = solver.local_time_steps()
                 if dt > t_check - solver.t:
                     tau *= (t_check - solver.t) / dt
@@ -323,47 +252,53 @@ def _converge(case: dict, out: Path, *, static: bool, log, checkpoint_path, init
             else:
                 dt = min(solver.stable_dt(), t_check - solver.t)
                 solver.step(dt)
-            prog(solver.step_count, solver.t, dt, f"residual {residual:.2e}")
+            prog(solver.step_count, solver.t, dt, f"residual {self.residual:.2e}")
+
+    def _residual(self, q_prev: np.ndarray, t_prev: float) -> float:
+        """The largest normalised rms of dq/dt over the interior since `t_prev`."""
+        solver = self.solver
+        scale = np.array([1.0, 1.0, 1.0, solver.gas.p_inf])[:, None, None]
+        interior = (slice(None), slice(2, -2), slice(2, -2))
         elapsed = solver.t - t_prev  # each node's own elapsed time, with local steps
-        if local:
+        if self.local:
             dt, tau = solver.local_time_steps()
             elapsed = elapsed * tau[interior[1:]] / dt
         dq = (solver.q[interior] - q_prev[interior]) / elapsed / scale
-        residual = float(np.max(np.sqrt(np.mean(dq * dq, axis=(1, 2)))))
+        return float(np.max(np.sqrt(np.mean(dq * dq, axis=(1, 2)))))
+
+    def _record(self, out: Path) -> None:
+        """Add the check to the history; stop a march that sheds."""
+        solver, hist = self.solver, self.hist
         cd, cl = solver.forces()
         for k, v in zip(
-            ("time", "residual", "cl", "cd"), (solver.t, residual, cl, cd), strict=True
+            ("time", "residual", "cl", "cd"), (solver.t, self.residual, cl, cd), strict=True
         ):
             hist[k].append(v)
-        if static:
+        if self.static:
             hist["cl_cv"].append(float(np.mean([f[1] for f in solver.forces_cv()])))
-        _check_shedding(out, case, hist)
-        q_prev[:] = solver.q
-        t_prev = solver.t
-        if clock.due(solver.step_count):
-            save_checkpoint(ckpt, **_bf_state(solver, key, hist, wall_before, wall0, start))
-            clock.written(solver.step_count)
-    prog(solver.step_count, solver.t, 0.0, f"converged, residual {residual:.2e}", force=True)
-    probe = _probe(solver, case, out, log) if bf.get("probe_time") else {}
-    wall = wall_before + _time.perf_counter() - wall0
+        _check_shedding(out, self.case, hist)
+
+
+def _converged_dataset(case: dict, solver, march: _Convergence, wall: float, probe: dict):
+    """The base-flow (or steady) file of a converged march."""
+    bf = case["baseflow"]
     cd, cl = solver.forces()
     attrs = _common_attrs(case, solver)
     attrs.update(
-        baseflow_key=key,
-        residual=residual,
+        baseflow_key=_converge_key(case, march.static),
+        residual=march.residual,
         residual_tol=bf["residual_tol"],
         t_converged=solver.t,
         steps=solver.step_count,
-        wall_time_s=wall,
-        cell_steps_per_s=solver.step_count * solver.grid.nx * solver.grid.ny / max(wall, 1e-9),
+        **_wall_attrs(solver, wall),
         cl=cl,
         cd=cd,
         time_stepping=(
             "local: each node at its own stable step, the body's nodes at the global one"
-            if local
+            if march.local
             else "global: one stable step for all nodes"
         ),
-        **start,
+        **march.start,
         **probe,
     )
     cv = np.array(solver.forces_cv())  # the momentum balance on each box (steady flow)
@@ -374,19 +309,22 @@ def _converge(case: dict, out: Path, *, static: bool, log, checkpoint_path, init
         cl_cv_spread=float(np.ptp(cv[:, 1])),
         cv_boxes=np.asarray(CV_BOXES, dtype=float).ravel(),
     )
-    if static:
+    if march.static:
         attrs.update(
             {f"input_{k}": v for k, v in static_inputs(case).items()},
             # change over the last check interval: the iterative (not grid) error of cl_cv
-            cl_cv_last_change=_last_change(hist["cl_cv"]),
+            cl_cv_last_change=_last_change(march.hist["cl_cv"]),
         )
-    ds = baseflow_dataset(
-        grid=solver.grid, q=solver.q, gas=solver.gas, attrs=attrs, history=hist, static=static
-    )
-    write_netcdf_atomic(ds, out)
-    if ckpt.exists():
-        ckpt.unlink()
-    return ds
+    return baseflow_dataset(grid=solver.grid, q=solver.q, gas=solver.gas, attrs=attrs,
+                            history=march.hist, static=march.static)  # fmt: skip
+
+
+def _wall_attrs(solver, wall: float) -> dict:
+    """The run's cost: its wall time (resumes included) and its rate."""
+    return {
+        "wall_time_s": wall,
+        "cell_steps_per_s": solver.step_count * solver.grid.nx * solver.grid.ny / max(wall, 1e-9),
+    }
 
 
 def _last_change(values) -> float:
@@ -439,7 +377,7 @@ def _probe(solver, case, out, log) -> dict:
     q[3] += q[2] * dv + 0.5 * q[0] * dv * dv  # kinetic energy of v + dv at unchanged p, rho
     q[2] += q[0] * dv
     t_end = t0 + case["baseflow"]["probe_time"]
-    prog = Progress(log, case["run"]["progress_seconds"], g.nx * g.ny, t_end, "probe")
+    prog = Progress.of_run(case, solver, log, t_end, "probe")
     times, lift = [], []
     while solver.t < t_end - 1e-12:
         t_next = min(solver.t + PROBE_SAMPLE, t_end)
@@ -456,25 +394,13 @@ def _probe(solver, case, out, log) -> dict:
     rate = shedding.growth_rate(times[late], lift[late])
     osc = shedding.oscillation(times[late], lift[late], window=math.inf, min_amplitude=0.0)
     freq = osc[0] if osc is not None else math.nan
-    _say(log, f"stability probe: lift disturbance rate {rate:+.4f} per c/U, frequency {freq:.4f}")
+    say(log, f"stability probe: lift disturbance rate {rate:+.4f} per c/U, frequency {freq:.4f}")
     if rate > 0.0 and osc is not None:  # a growing oscillation: shedding (a Hopf mode)
         how = (f"a disturbance of the converged state grows at {rate:.3f} per convective time "
                f"(baseflow.probe_time {case['baseflow']['probe_time']:g})")  # fmt: skip
         raise SheddingError(_shedding_text(out, case, osc, how))
     return {"probe_time": case["baseflow"]["probe_time"], "probe_growth_rate": rate,
             "probe_frequency": freq}  # fmt: skip
-
-
-def _bf_state(solver, key, hist, wall_before, wall0, start):
-    return dict(
-        key=np.array(key),
-        start=np.array(json.dumps(start)),
-        q=solver.q,
-        t=np.array(solver.t),
-        step=np.array(solver.step_count),
-        wall=np.array(wall_before + _time.perf_counter() - wall0),
-        **{"h_" + k: np.array(v, dtype=float) for k, v in hist.items()},
-    )
 
 
 def momentum_balance_forces(t, mb):
@@ -576,6 +502,17 @@ class _Loop:
         for lab in self.labels:
             self.maneuvers[lab].restore(c[f"loop_u_{lab}"])
 
+    def annotate(self, ds, t_out, controller):
+        """The run file `ds` with the loop's variables and the controller's attributes."""
+        ds = ds.assign(self.variables(t_out))
+        ds.attrs.update(
+            controller_file=str(controller) if not isinstance(controller, DiscreteLTI) else "",
+            controller_key=self.key,
+            controller_dt=self.ctrl.dt,
+            **{f"controller_{k}": str(v) for k, v in self.ctrl.attrs.items()},
+        )
+        return ds
+
     def variables(self, t_out) -> dict:
         ts = np.arange(len(self.measured)) * self.ctrl.dt
         return {
@@ -598,9 +535,40 @@ def run_forced(case: dict, out, baseflow, *, log=None, checkpoint_path=None, con
     if not case["inputs"]:
         raise CaseError("case key 'inputs': a forced run needs at least one input")
     out = Path(out)
-    ckpt = _checkpoint_path(out, checkpoint_path)
     solver = build_solver(case, with_inputs=True)
     loop = None if controller is None else _Loop(case, controller, solver.body.inputs)
+    base = _read_base(case, baseflow, solver)
+    rec = _Outputs(case)
+    run_key = case_hash(case) + ("" if loop is None else loop.key)
+    ckpt = Checkpoint(checkpoint_file(out, checkpoint_path), run_key, log)
+    _start_or_resume(solver, rec, base, loop, ckpt)
+    prog = Progress.of_run(case, solver, log, case["time"]["t_end"], out.stem)
+    ckpt.start(case["run"]["checkpoint_minutes"], solver.step_count)
+    _march_outputs(case, solver, rec, base, loop, ckpt, prog)
+    wall = ckpt.wall()
+    prog(solver.step_count, solver.t, rec.dt_min, "done", force=True)
+    ds = _forced_dataset(case, solver, rec, base, wall)
+    if loop is not None:
+        ds = loop.annotate(ds, rec.t_out, controller)
+    write_netcdf_atomic(ds, out)
+    ckpt.discard()
+    return ds
+
+
+class _Base(NamedTuple):
+    """The base flow a forced run starts from, and its forces with the undeformed plate."""
+
+    file: str
+    key: str
+    q: np.ndarray
+    cl: float
+    cd: float
+    mb: np.ndarray  # momentum balance: S_D, S_L, P_x, P_y
+
+
+def _read_base(case: dict, baseflow, solver) -> _Base:
+    """The base flow of the file `baseflow`, refused if computed for another flow, grid, body
+    or numerics."""
     q_base, battrs = read_baseflow(baseflow, solver.gas, solver.q.shape[1:])
     # a base flow marched with global or with local steps (baseflow.local_time_step): the same
     # steady state to the residual tolerance, so either one starts the forced run
@@ -615,123 +583,141 @@ def run_forced(case: dict, out, baseflow, *, log=None, checkpoint_path=None, con
     base = build_solver(case, with_inputs=False, q=q_base)
     cd_base, cl_base = base.forces()
     mb_base = np.array(base.momentum_balance())
-    del base
+    return _Base(str(baseflow), key, q_base, cl_base, cd_base, mb_base)
 
-    tm = case["time"]
-    t_out = output_times(case)
-    n_out = t_out.size - 1
-    cl = np.full(n_out + 1, np.nan)
-    cd = np.full(n_out + 1, np.nan)
-    mb = np.full((n_out + 1, 4), np.nan)  # momentum balance: S_D, S_L, P_x, P_y
-    run_key = case_hash(case) + ("" if loop is None else loop.key)
-    k = 0
-    dt_min, dt_max, wall_before = math.inf, 0.0, 0.0
-    snaps = []
-    c = _checkpoint(ckpt, run_key, log)
-    if c is not None:
-        solver.q[:] = c["q"]
-        solver.t, solver.step_count = float(c["t"]), int(c["step"])
-        k = int(c["k"])
-        cl[:k], cd[:k], mb[:k] = c["cl"][:k], c["cd"][:k], c["mb"][:k]
-        dt_min, dt_max, wall_before = float(c["dt_min"]), float(c["dt_max"]), float(c["wall"])
+
+class _Outputs:
+    """What a forced run records on its output times t_out[k]: C_L, C_D by the body kernel
+    and the momentum balance (relative to the base flow), the snapshots, the step range; `k`
+    is the next output to record."""
+
+    def __init__(self, case: dict):
+        self.t_out = output_times(case)
+        self.n_out = self.t_out.size - 1
+        self.cl = np.full(self.n_out + 1, np.nan)
+        self.cd = np.full(self.n_out + 1, np.nan)
+        self.mb = np.full((self.n_out + 1, 4), np.nan)  # momentum balance: S_D, S_L, P_x, P_y
+        self.k = 0
+        self.dt_min, self.dt_max = math.inf, 0.0
+        self.snaps = []
+        self.snap_times = sorted(case["run"]["snapshot_times"])
+
+    def restore(self, c: dict) -> None:
+        k = self.k = int(c["k"])
+        self.cl[:k], self.cd[:k], self.mb[:k] = c["cl"][:k], c["cd"][:k], c["mb"][:k]
+        self.dt_min, self.dt_max = float(c["dt_min"]), float(c["dt_max"])
+
+    def state(self) -> dict:
+        return dict(k=np.array(self.k), cl=self.cl, cd=self.cd, mb=self.mb,
+                    dt_min=np.array(self.dt_min), dt_max=np.array(self.dt_max))  # fmt: skip
+
+    def due(self, t: float) -> bool:
+        """Whether the solver at time t sits on the next output time."""
+        return abs(t - self.t_out[self.k]) <= 1e-9 * max(1.0, self.t_out[self.k])
+
+
+def _start_or_resume(solver, rec: _Outputs, base: _Base, loop, ckpt: Checkpoint) -> None:
+    """Resume from this run's checkpoint, else start from the base flow at t = 0."""
+
+    def restore(c):
+        restore_solver(solver, c)
+        rec.restore(c)
         solver.restore_split_state(c)
         if loop is not None:
             loop.restore(c)
-        _say(log, f"resumed from checkpoint {ckpt} at step {solver.step_count}, t = {solver.t:.6g}")
-    if k == 0:
-        solver.q[:] = q_base
+
+    ckpt.resume(restore)
+    if rec.k == 0:
+        solver.q[:] = base.q
         solver.t = 0.0
         solver.superpose_gust()  # the gust's part inside the domain at t = 0 (none: still air)
         solver.apply_body(solver.q, 0.0)
-    snap_times = sorted(case["run"]["snapshot_times"])
+
+
+def _march_outputs(case, solver, rec: _Outputs, base: _Base, loop, ckpt, prog) -> None:
+    """Step from output to output, recording each, checkpointing when due."""
+    fixed = case["time"]["dt"]
     maneuvers = solver.body.inputs
-    prog = Progress(
-        log, case["run"]["progress_seconds"], solver.grid.nx * solver.grid.ny, tm["t_end"], out.stem
-    )
-    wall0 = _time.perf_counter()
-    clock = _CheckpointClock(case["run"]["checkpoint_minutes"], solver.step_count)
-    fixed = tm["dt"]
-    while k <= n_out:
-        # record output k (the solver sits exactly on t_out[k])
-        if abs(solver.t - t_out[k]) <= 1e-9 * max(1.0, t_out[k]):
-            cd_k, cl_k = solver.forces()
-            cl[k], cd[k] = cl_k - cl_base, cd_k - cd_base
-            mb[k] = np.array(solver.momentum_balance()) - mb_base
-            if not (math.isfinite(cl[k]) and math.isfinite(cd[k])):
-                raise DivergenceError(solver.describe_failure("non-finite lift"))
-            while snap_times and snap_times[0] <= solver.t + 1e-12:
-                snap_times.pop(0)
-                snaps.append(_snapshot(solver, case["run"]["snapshot_window"]))
-            if loop is not None:
-                loop.sample(k, t_out, mb)
-            k += 1
-            if k > n_out:
+
+    def state():
+        return {**solver_state(solver), **rec.state(), **solver.split_state(),
+                **({} if loop is None else loop.state())}  # fmt: skip
+
+    while rec.k <= rec.n_out:
+        if rec.due(solver.t):  # the solver sits exactly on t_out[k]
+            _record_output(case, solver, rec, base, loop)
+            if rec.k > rec.n_out:
                 break
-        t_next = t_out[k]
-        if fixed is not None:
-            solver.check_dt(fixed)
-            dt = fixed
-        else:
-            dt = solver.stable_dt()
-        for m in maneuvers.values():
-            dt = min(dt, m.dt_limit(solver.t))
-        gap = t_next - solver.t
-        dt = gap / math.ceil(gap / dt * (1.0 - 1e-12))  # equal steps that land on t_next
-        solver.step(dt)
-        if abs(solver.t - t_next) < 1e-12 * max(1.0, t_next):
-            solver.t = float(t_next)  # remove round-off so outputs sit on the uniform grid
-        dt_min, dt_max = min(dt_min, dt), max(dt_max, dt)
-        prog(solver.step_count, solver.t, dt, f"cl {cl[k - 1]:+.5e}")
-        if clock.due(solver.step_count):
-            save_checkpoint(
-                ckpt, key=np.array(run_key), q=solver.q, t=np.array(solver.t),
-                step=np.array(solver.step_count), k=np.array(k), cl=cl, cd=cd, mb=mb,
-                dt_min=np.array(dt_min), dt_max=np.array(dt_max),
-                wall=np.array(wall_before + _time.perf_counter() - wall0),
-                **solver.split_state(), **({} if loop is None else loop.state()),
-            )  # fmt: skip
-            clock.written(solver.step_count)
-    wall = wall_before + _time.perf_counter() - wall0
-    prog(solver.step_count, solver.t, dt_min, "done", force=True)
-    inputs = {label: m(t_out) for label, m in maneuvers.items()}
+        dt = _step_to(solver, rec.t_out[rec.k], fixed, maneuvers)
+        rec.dt_min, rec.dt_max = min(rec.dt_min, dt), max(rec.dt_max, dt)
+        prog(solver.step_count, solver.t, dt, f"cl {rec.cl[rec.k - 1]:+.5e}")
+        ckpt.save_if_due(solver.step_count, state)
+
+
+def _record_output(case, solver, rec: _Outputs, base: _Base, loop) -> None:
+    """Record output k: forces, momentum balance, due snapshots; the loop's sample."""
+    k = rec.k
+    cd_k, cl_k = solver.forces()
+    rec.cl[k], rec.cd[k] = cl_k - base.cl, cd_k - base.cd
+    rec.mb[k] = np.array(solver.momentum_balance()) - base.mb
+    if not (math.isfinite(rec.cl[k]) and math.isfinite(rec.cd[k])):
+        raise DivergenceError(solver.describe_failure("non-finite lift"))
+    while rec.snap_times and rec.snap_times[0] <= solver.t + 1e-12:
+        rec.snap_times.pop(0)
+        rec.snaps.append(_snapshot(solver, case["run"]["snapshot_window"]))
+    if loop is not None:
+        loop.sample(k, rec.t_out, rec.mb)
+    rec.k = k + 1
+
+
+def _step_to(solver, t_next: float, fixed, maneuvers) -> float:
+    """One step towards t_next: the stable (or fixed) step, capped by the inputs, shortened to
+    equal steps that land on t_next; returns it."""
+    if fixed is not None:
+        solver.check_dt(fixed)
+        dt = fixed
+    else:
+        dt = solver.stable_dt()
+    for m in maneuvers.values():
+        dt = min(dt, m.dt_limit(solver.t))
+    gap = t_next - solver.t
+    dt = gap / math.ceil(gap / dt * (1.0 - 1e-12))  # equal steps that land on t_next
+    solver.step(dt)
+    if abs(solver.t - t_next) < 1e-12 * max(1.0, t_next):
+        solver.t = float(t_next)  # remove round-off so outputs sit on the uniform grid
+    return dt
+
+
+def _forced_dataset(case: dict, solver, rec: _Outputs, base: _Base, wall: float):
+    """The run file of a forced run (the open-loop part)."""
+    tm = case["time"]
+    t_out = rec.t_out
+    inputs = {label: m(t_out) for label, m in solver.body.inputs.items()}
     attrs = _common_attrs(case, solver)
     attrs.update(
-        baseflow_file=str(baseflow),
+        baseflow_file=base.file,
         cv_box=np.asarray(CV_BOXES[0], dtype=float),
-        baseflow_key=key,
-        cl_base=cl_base,
-        cd_base=cd_base,
-        dt_min=dt_min,
-        dt_max=dt_max,
+        baseflow_key=base.key,
+        cl_base=base.cl,
+        cd_base=base.cd,
+        dt_min=rec.dt_min,
+        dt_max=rec.dt_max,
         dt_output=tm["dt_output"],
         dt_output_fine=tm["dt_output_fine"] or tm["dt_output"],
         t_fine=tm["t_fine"],
         t_end=tm["t_end"],
         steps=solver.step_count,
         rkl_stages_max=solver.rkl_stages_max,
-        wall_time_s=wall,
-        cell_steps_per_s=solver.step_count * solver.grid.nx * solver.grid.ny / max(wall, 1e-9),
+        **_wall_attrs(solver, wall),
     )
-    cd_mb, cl_mb = momentum_balance_forces(t_out, mb)
+    cd_mb, cl_mb = momentum_balance_forces(t_out, rec.mb)
     attrs["lift_method"] = (
         "cl, cd: momentum balance on the control volume cv_box (face integrals of pressure, "
         "viscous stress and momentum flux minus the rate of change of the fluid momentum "
         "inside); cl_kernel, cd_kernel: pressure and viscous stress integrated with the BDIM "
         "surface kernel"
     )
-    ds = run_dataset(
-        time=t_out, cl=cl_mb, cd=cd_mb, inputs=inputs, attrs=attrs, snapshots=snaps,
-        cl_kernel=cl, cd_kernel=cd,
+    return run_dataset(
+        time=t_out, cl=cl_mb, cd=cd_mb, inputs=inputs, attrs=attrs, snapshots=rec.snaps,
+        cl_kernel=rec.cl, cd_kernel=rec.cd,
     )  # fmt: skip
-    if loop is not None:
-        ds = ds.assign(loop.variables(t_out))
-        ds.attrs.update(
-            controller_file=str(controller) if not isinstance(controller, DiscreteLTI) else "",
-            controller_key=loop.key,
-            controller_dt=loop.ctrl.dt,
-            **{f"controller_{k}": str(v) for k, v in loop.ctrl.attrs.items()},
-        )
-    write_netcdf_atomic(ds, out)
-    if ckpt.exists():
-        ckpt.unlink()
-    return ds
