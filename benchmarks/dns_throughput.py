@@ -45,6 +45,7 @@ from flexwing.dns.solver import (
     rkl2_stages,
 )
 from flexwing.maneuvers import maneuver_from_dict
+from flexwing.runtime import configure
 
 # arrays of float64 read + written per cell, counted from the kernels (see solver.step):
 #   per stage: primitives_dy 4 r + 4 w (prim) + 2 w (dy; its reads of u, v hit the row just
@@ -178,6 +179,7 @@ def projected_run_seconds(case: dict, rate: float, pulse_steps: int):
 
 
 def main(argv=None):
+    configure()  # the entry point's process-wide settings (flexwing.runtime), first
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--nx", type=int, default=200)
     ap.add_argument("--ny", type=int, default=160)

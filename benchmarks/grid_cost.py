@@ -32,6 +32,7 @@ from flexwing.config import merge, prepare
 from flexwing.dns.case import validate_case
 from flexwing.dns.setup import build_solver
 from flexwing.maneuvers import base_frequency
+from flexwing.runtime import configure
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -70,6 +71,7 @@ def outputs(config) -> dict[str, float]:
 
 
 def main(argv=None):
+    configure()  # the entry point's process-wide settings (flexwing.runtime), first
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--grid", action="append", required=True, help="nx,ny,dx_min[,align]")
     ap.add_argument("--rkl2", action="store_true")

@@ -25,9 +25,11 @@ from conftest import load_campaign  # noqa: E402
 
 from flexwing import cases  # noqa: E402
 from flexwing.dns.run import SheddingError, run_baseflow  # noqa: E402
+from flexwing.runtime import configure  # noqa: E402
 
 
 def main() -> None:
+    configure()  # the entry point's process-wide settings (flexwing.runtime), first
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("alpha0", type=float, help="base incidence, degrees")
     ap.add_argument("--t-max", type=float, default=120.0, help="give up at this time (c/U)")

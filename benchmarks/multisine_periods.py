@@ -29,6 +29,7 @@ import numpy as np
 import xarray as xr
 
 from flexwing.maneuvers import base_frequency
+from flexwing.runtime import configure
 from flexwing.validation import multisine_response
 
 
@@ -61,6 +62,7 @@ def window_rows(ds: xr.Dataset, omegas: list[float]) -> list[dict]:
 
 
 def main(argv=None):
+    configure()  # the entry point's process-wide settings (flexwing.runtime), first
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("runs", nargs="+", help="multisine DNS files (fit_periods 2)")
     ap.add_argument("--omega", required=True, help="the run's frequencies, comma-separated")

@@ -45,6 +45,9 @@ def _case(files, mach, t_end, dt_output, frame):
 
 
 def main(argv=None) -> int:
+    from flexwing.runtime import configure
+
+    configure()  # the entry point's process-wide settings (flexwing.runtime), first
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawTextHelpFormatter)
     p.add_argument("--configfile", default=str(ROOT / "config/config.yaml"))
     p.add_argument("--grid", action="append", required=True, help="NAME[=OVERLAY]")

@@ -31,11 +31,13 @@ from flexwing import cases
 from flexwing.config import merge, prepare
 from flexwing.dns import run_baseflow, run_forced
 from flexwing.labels import mode_number
+from flexwing.runtime import configure
 
 ROOT = Path(__file__).resolve().parents[1]
 
 
 def main(argv=None):
+    configure()  # the entry point's process-wide settings (flexwing.runtime), first
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--nx", type=int, required=True)
     ap.add_argument("--ny", type=int, required=True)

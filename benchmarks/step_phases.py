@@ -29,6 +29,7 @@ from dns_throughput import best_time, make_solver  # make_solver: a sine-deflect
 
 from flexwing.dns import kernels as K
 from flexwing.dns import solver as S
+from flexwing.runtime import configure
 
 # kernels reached through the solver module's namespace: (module, name)
 PHASES = {
@@ -114,6 +115,7 @@ def projected(t1: dict[str, float], shares: dict[str, float], n: int) -> float:
 
 
 def main(argv=None):
+    configure()  # the entry point's process-wide settings (flexwing.runtime), first
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--nx", type=int, default=200)
     ap.add_argument("--ny", type=int, default=160)

@@ -93,6 +93,9 @@ def plot(table: str, out: str) -> None:
 
 
 def main(argv=None) -> int:
+    from flexwing.runtime import configure
+
+    configure()  # the entry point's process-wide settings (flexwing.runtime), first
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawTextHelpFormatter)
     p.add_argument("--configfile", action="append", help="campaign config (repeat to overlay)")
     p.add_argument("--tag", default="scan", help="the variant's name in the table")

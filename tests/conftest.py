@@ -19,6 +19,11 @@ import pytest
 import xarray as xr
 
 from flexwing import rom
+from flexwing.runtime import configure
+
+# the tests run the DNS and draw figures as the entry points do (the numerics' LLVM, OpenMP
+# and threading-layer settings, the Agg backend): importing flexwing sets none of them
+configure()
 
 ROOT = Path(__file__).resolve().parents[1]
 

@@ -13,6 +13,8 @@ from __future__ import annotations
 import argparse
 import sys
 
+from .runtime import configure
+
 
 def _parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="flexwing", description=__doc__)
@@ -69,6 +71,7 @@ def _doc_tables(args) -> int:
 
 
 def main(argv=None) -> int:
+    configure(figures=False)  # the numerics' process-wide settings, before any kernel runs
     args = _parser().parse_args(argv)
     if args.command == "config-doc":
         from .config import schema_markdown

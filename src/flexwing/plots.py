@@ -3,7 +3,9 @@
 Every function takes datasets written by the workflow (DNS runs, :mod:`flexwing.validation`
 comparisons and Bode datasets) and returns a matplotlib Figure; :func:`save_figure` writes it
 as PNG (for the report) and PDF (for print). Figures are sized for a two-column paper
-(``WIDTH`` inches across both columns) with fonts that stay legible at that size.
+(``WIDTH`` inches across both columns) with fonts that stay legible at that size. The
+backend is the caller's: the entry points choose Agg (`flexwing.runtime.configure`);
+importing this module changes nothing.
 """
 
 from __future__ import annotations
@@ -13,15 +15,11 @@ import math
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 
-import matplotlib
+import matplotlib.pyplot as plt
+import numpy as np
+import xarray as xr
 
-matplotlib.use("Agg")
-
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-import xarray as xr  # noqa: E402
-
-from .labels import mode_number  # noqa: E402
+from .labels import mode_number
 
 __all__ = [
     "WIDTH",

@@ -2,6 +2,9 @@
 
 Snakemake puts this folder on ``sys.path`` when it runs a script, so a script says
 ``from _common import logged``. Nothing here is physics: logging, threads, the DNS job body.
+Every job runs inside :func:`logged`, which first makes the process-wide settings of an entry
+point (`flexwing.runtime.configure`: the numerics' LLVM, OpenMP and threading-layer settings,
+the Agg backend of the figures).
 """
 
 from __future__ import annotations
@@ -17,8 +20,12 @@ def logged(path: str | os.PathLike):
     """Send a rule script's stdout and stderr (tracebacks included) to its log file.
 
     Yields the open log stream (line-buffered; appended to, so a resumed run keeps the history
-    of the interrupted one).
+    of the interrupted one). The process is configured first (`flexwing.runtime.configure`),
+    before the job starts numba's threads or draws a figure.
     """
+    from flexwing.runtime import configure
+
+    configure()
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     with (

@@ -13,30 +13,12 @@ diverging run is detected (`scan_state`).
 
 from __future__ import annotations
 
-import os
-
-import llvmlite.binding as _llvm
-import numba
 import numpy as np
 from numba import njit, prange, uint64
 
-# GVN's load PRE turns the overlapping stencil loads of neighbouring j into loop-carried phis
-# that LLVM's loop vectoriser cannot classify ("unidentified PHI"); without it the fused
-# right-hand-side loop vectorises (AVX2, 4 doubles).  The option is process-wide and only
-# affects optimisation, not results beyond round-off.
-_llvm.set_option("", "-enable-load-pre=false")
-
-# libgomp's default spin-wait (300000 spins per barrier) makes a 2-thread run 40x slower when
-# another process holds a core (measured: 2.1e5 against 1.3e7 cell-steps/s); a short spin
-# then sleep costs 6% on an idle machine and keeps the rate when cores are shared.  libgomp reads
-# these when numba first loads it (the first parallel call), so setting them here is in time.
-os.environ.setdefault("OMP_WAIT_POLICY", "PASSIVE")
-os.environ.setdefault("GOMP_SPINCOUNT", "10000")
-
-if "NUMBA_THREADING_LAYER" not in os.environ:
-    # OpenMP launches a parallel region in microseconds; the fallback workqueue layer needs
-    # ~150 us per launch, which costs more than a small grid's whole kernel
-    numba.config.THREADING_LAYER_PRIORITY = ["omp", "tbb", "workqueue"]
+# The LLVM option that lets the fused right-hand-side loop vectorise, and the OpenMP and
+# threading-layer settings these kernels are fast with, are set by the entry points
+# (`flexwing.runtime.configure`), not on import.
 
 _FM = {"contract", "arcp", "nsz"}
 # Inner (contiguous) loops run over unsigned indices: with signed ones numba inserts a
