@@ -129,7 +129,7 @@ def _cli(case_file, out, base):
 
 
 # the killed runs: checkpointed every KILL_EVERY solver steps and killed (SIGKILL, by the run
-# itself) right after a given checkpoint, through the test hooks of flexwing.dns.run
+# itself) right after a given checkpoint, through the test hooks of flexwing.dns.checkpoint
 # (_CheckpointClock): the kill point is a step number, whatever the machine's speed or load.
 # The forced TINY run takes ~310 steps to t = 1 (dt ~1e-3 near the ramp's corners), the
 # closed-loop one ~200.

@@ -135,7 +135,7 @@ def test_interrupted_dns_job_resumes_with_rerun_incomplete(tmp_path):
     """Kill Snakemake and its DNS job with SIGKILL mid-run; `snakemake --unlock` then
     `--rerun-incomplete` must finish the job from its checkpoint, not from the start.
 
-    The kill point is deterministic: with the run loop's test hooks (flexwing.dns.run,
+    The kill point is deterministic: with the run loop's test hooks (flexwing.dns.checkpoint,
     _CheckpointClock) the pulse job checkpoints at step 100 and stops itself (SIGSTOP) right
     after, so it is mid-run, whatever the machine's speed, when the test kills the group."""
     import os

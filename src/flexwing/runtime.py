@@ -1,8 +1,8 @@
 """The process-wide settings of flexwing's entry points: one call, :func:`configure`, made
 first by each of them (the command line `flexwing.cli`, the rule scripts through
-``workflow/scripts/_common.py``, the benchmarks, the tests' conftest). Importing a flexwing
-module changes none of these; a program that imports the package for its own use calls
-:func:`configure` itself if it wants them.
+``workflow/scripts/_common.py``, the benchmarks, the tests' conftest) and, for a program that
+imports the package for its own use, :func:`flexwing.dns.setup.build_solver` (the numerics
+only). Importing a flexwing module changes none of these.
 
 Numerics (before the first DNS kernel is compiled and numba starts its threads):
 

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from .. import runtime
 from ..maneuvers import maneuver_from_dict
 from .bdim import PlateBody
 from .boundaries import Gust
@@ -42,6 +43,13 @@ def build_body(case: dict, grid, with_inputs: bool = True) -> PlateBody:
 
 
 def build_solver(case: dict, *, with_inputs: bool = True, q=None, t: float = 0.0) -> Solver:
+    """The solver of a validated case (grid, gas, body, numerics), from rest or from (q, t).
+
+    The first DNS object a program builds: it sets the numerics' process-wide settings
+    (:func:`flexwing.runtime.configure`, once per process, before any kernel runs), so a script
+    or notebook that builds its runs from cases gets the tuned kernels without calling it.
+    """
+    runtime.configure(figures=False)
     grid = build_grid(case)
     n, tm = case["numerics"], case["time"]
     return Solver(
