@@ -109,6 +109,23 @@ def test_the_graph_is_read():
         ("flexwing.rom", ["flexwing.sysid", "flexwing.dns", "flexwing.validation"]),
         ("flexwing.sysid", ["flexwing.dns", "flexwing.validation", "flexwing.plots"]),
         ("flexwing.control", ["flexwing.sysid", "flexwing.dns", "flexwing.plots"]),
+        # the control package's modules, one way: facts <- servo <- synthesis, loops <- comparison
+        (
+            "flexwing.control.facts",
+            ["flexwing.control.servo", "flexwing.control.synthesis", "flexwing.control.loops",
+             "flexwing.control.comparison", "flexwing.reduction"],
+        ),  # fmt: skip
+        (
+            "flexwing.control.servo",
+            ["flexwing.control.facts", "flexwing.control.synthesis", "flexwing.control.loops",
+             "flexwing.control.comparison"],
+        ),  # fmt: skip
+        (
+            "flexwing.control.synthesis",
+            ["flexwing.control.loops", "flexwing.control.comparison"],
+        ),
+        ("flexwing.control.loops", ["flexwing.control.synthesis", "flexwing.control.comparison"]),
+        ("flexwing.control.comparison", ["flexwing.control.synthesis"]),
         ("flexwing.reduction", ["flexwing.sysid", "flexwing.dns", "flexwing.plots"]),
         ("flexwing.validation", ["flexwing.sysid", "flexwing.dns", "flexwing.plots"]),
         (

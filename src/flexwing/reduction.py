@@ -22,7 +22,7 @@ import pandas as pd
 import scipy.linalg as sla
 import xarray as xr
 
-from .control import transmission_zeros
+from .control.facts import transmission_zeros
 from .lti import rhp_zeros, wrap_degrees
 from .model import PulseModel
 from .rom import frequency_response, relative_l2_error, simulate
