@@ -101,6 +101,27 @@ def test_sensitivity_is_one_at_a_single_actuators_rhp_zero(models):
     assert c["S_at_rhp_zeros"][0] == pytest.approx(1.0, abs=1e-6)
 
 
+def test_simulate_loop_is_the_closed_loops_state_recursion(servo):
+    """simulate_loop (python-control's forced_response on the discrete closed loop) gives the
+    samples of the recursion x[k+1] = A x[k] + B v[k], y[k] = C x[k] + D v[k] from rest, to
+    round-off, with and without a disturbance and on records of one and two samples."""
+    cl = fc.closed_loop(servo)
+    A, B, C, D = (np.asarray(M, float) for M in (cl.A, cl.B, cl.C, cl.D))
+    rng = np.random.default_rng(7)
+    for n, with_d in ((300, True), (300, False), (2, True), (1, True)):
+        r = 0.0032 * rng.standard_normal(n)
+        d = 0.001 * rng.standard_normal(n) if with_d else None
+        v = np.vstack([r, np.zeros(n) if d is None else d])
+        x, y = np.zeros(A.shape[0]), np.empty((C.shape[0], n))
+        for k in range(n):
+            y[:, k] = C @ x + D @ v[:, k]
+            x = A @ x + B @ v[:, k]
+        cl_k, u_k = fc.simulate_loop(servo, r, d)
+        assert type(cl_k) is np.ndarray and u_k.shape == (len(servo.inputs), n)
+        np.testing.assert_allclose(cl_k, y[0], rtol=1e-12, atol=1e-12 * np.max(np.abs(y[0])))
+        np.testing.assert_allclose(u_k, y[1:], rtol=1e-12, atol=1e-12 * np.max(np.abs(y[1:])))
+
+
 def test_gust_prediction_is_the_designed_loop_driven_by_the_gust_model(servo):
     """The models' own prediction of the gust task: the disturbance model's lift (Kussner's
     function) fed to the designed loop is simulate_loop's output to round-off, and the loop,

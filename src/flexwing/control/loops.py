@@ -66,18 +66,31 @@ def closed_loop(servo: Servo) -> control.StateSpace:
 
 
 def simulate_loop(servo: Servo, r: np.ndarray, d: np.ndarray | None = None):
-    """(C_L, W_ddot) at the samples k = 0..len(r)-1 of the closed loop on the sampled model,
-    from rest, with the reference r and the output lift disturbance d (default 0); W_ddot has
-    shape (n_inputs, len(r))."""
+    """The closed loop on the sampled model from rest (python-control ``forced_response``).
+
+    Parameters
+    ----------
+    servo : Servo
+        The controller and its sampled plant.
+    r : array_like
+        The lift reference at the samples k = 0..len(r)-1.
+    d : array_like, optional
+        The output lift disturbance at the same samples (default 0).
+
+    Returns
+    -------
+    C_L : ndarray
+        The lift at the samples, shape (len(r),).
+    W_ddot : ndarray
+        The held commands, shape (n_inputs, len(r)).
+    """
     cl = closed_loop(servo)
     r = np.asarray(r, float)
     v = np.vstack([r, np.zeros_like(r) if d is None else np.asarray(d, float)])
-    A, B, C, D = (np.asarray(M, float) for M in (cl.A, cl.B, cl.C, cl.D))
-    x = np.zeros(A.shape[0])
-    out = np.empty((C.shape[0], r.size))
-    for k in range(r.size):
-        out[:, k] = C @ x + D @ v[:, k]
-        x = A @ x + B @ v[:, k]
+    # two samples more, dropped: python-control simulates no fewer than two (a sample's output
+    # depends on the inputs up to it only, so the rest are unchanged)
+    y = control.forced_response(cl, None, np.pad(v, ((0, 0), (0, 2)))).outputs
+    out = np.asarray(y, float)[:, : r.size]
     return out[0], out[1:]
 
 
