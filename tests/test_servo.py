@@ -9,6 +9,7 @@ from __future__ import annotations
 from dataclasses import replace
 from pathlib import Path
 
+import control
 import numpy as np
 import pytest
 import scipy.linalg as sla
@@ -232,6 +233,26 @@ def hinf(models):
     default weights the phase margin at the mode-2 input is 40 deg; half the bandwidth and
     twice the control weight give 46."""
     return fc.design_hinf(fc.combine(models), dt=DT, bandwidth=1.0, control_weight=2.0, **HINF)
+
+
+def test_hinf_design_plant_is_the_projects_balanced_truncation(models, hinf):
+    """design_hinf reduces its design plant with flexwing.lti.balanced_truncation (the one of
+    flexwing.reduction), lowered to the minimal order: these models' 12-state design plant has
+    two Hankel singular values at round-off (1e-17 of the largest) and two at the method's
+    floor (5e-9, below sqrt(eps)), so the default order 10 comes out 8."""
+    from flexwing.lti import hankel_singular_values
+    from flexwing.reduction import balanced_truncation
+
+    assert balanced_truncation is fc.synthesis.balanced_truncation
+    assert hinf.design["design_order"] == 8
+    G = fc.synthesis._truncated(control.ss(-np.diag([1.0, 2.0, 3.0]), np.ones((3, 1)),
+                                           np.ones((1, 3)), 0.0), 2)  # fmt: skip
+    assert G.nstates == 2
+    hsv = hankel_singular_values(-np.diag([1.0, 2.0, 3.0]), np.ones((3, 1)), np.ones((1, 3)))
+    # Glover's bound on the truncation's H-infinity error
+    w = np.logspace(-3, 3, 400)
+    full = np.sum(1.0 / (1j * w[:, None] + [1.0, 2.0, 3.0]), axis=1)
+    assert np.max(np.abs(full - G(1j * w))) <= 2.0 * hsv[2] * (1 + 1e-9)
 
 
 def test_hinf_servo_passes_the_design_checks(hinf):

@@ -4,6 +4,9 @@
   hold), exact on any grid.
 - :func:`wrap_degrees`: the one phase wrap of the project, degrees to (-180, 180].
 - :func:`rhp_zeros`: the one test of a zero in the open right half-plane.
+- :func:`balanced_truncation`, :func:`hankel_singular_values`: the one balanced truncation
+  (square-root method; :mod:`flexwing.reduction` of the models, the H-infinity design plant
+  of :func:`flexwing.control.design_hinf`).
 
 This module imports nothing of the project.
 """
@@ -14,7 +17,15 @@ import numpy as np
 from scipy import linalg as sla
 from scipy.signal import lfilter
 
-__all__ = ["MIN_RUN", "RHP_TOL", "lsim_foh", "rhp_zeros", "wrap_degrees"]
+__all__ = [
+    "MIN_RUN",
+    "RHP_TOL",
+    "balanced_truncation",
+    "hankel_singular_values",
+    "lsim_foh",
+    "rhp_zeros",
+    "wrap_degrees",
+]
 
 
 # --------------------------------------------------------------------------- LTI integration
@@ -134,3 +145,50 @@ def rhp_zeros(zeros, tol: float = RHP_TOL) -> np.ndarray:
     """
     z = np.asarray(zeros, dtype=complex).ravel()
     return z[z.real > tol * np.maximum(1.0, np.abs(z))]
+
+
+# --------------------------------------------------------------------------- balanced truncation
+def _sqrt_factor(W: np.ndarray) -> np.ndarray:
+    """L with L L^T = W for a symmetric positive semi-definite W (eigenvalues clipped at 0)."""
+    W = 0.5 * (W + W.T)
+    lam, U = np.linalg.eigh(W)
+    return U * np.sqrt(np.clip(lam, 0.0, None))
+
+
+def _gramian_factors(A, B, C):
+    if np.max(np.linalg.eigvals(A).real) >= 0.0:
+        raise ValueError("balanced truncation needs a stable transient (all poles Re < 0)")
+    Wc = sla.solve_continuous_lyapunov(A, -B @ B.T)
+    Wo = sla.solve_continuous_lyapunov(A.T, -C.T @ C)
+    return _sqrt_factor(Wc), _sqrt_factor(Wo)
+
+
+def hankel_singular_values(A, B, C) -> np.ndarray:
+    """Hankel singular values of the stable system (A, B, C), descending."""
+    Lc, Lo = _gramian_factors(*(np.atleast_2d(np.asarray(M, float)) for M in (A, B, C)))
+    return np.linalg.svd(Lo.T @ Lc, compute_uv=False)
+
+
+def balanced_truncation(A, B, C, order: int):
+    """(Ar, Br, Cr, hsv): the balanced realisation of (A, B, C) truncated to `order` states
+    (square-root method) and the Hankel singular values of the full system."""
+    A, B, C = (np.atleast_2d(np.asarray(M, float)) for M in (A, B, C))
+    n = A.shape[0]
+    if not 1 <= order <= n:
+        raise ValueError(f"order must be in 1..{n}, got {order}")
+    # a diagonal rescaling first, so that each state reaches the input and the output equally
+    # (|B_i| = |C_i|): the Gramians of a badly scaled realisation (an identified state 1e6
+    # times too small) would otherwise lose their small eigenvalues to round-off
+    bn, cn = np.linalg.norm(B, axis=1), np.linalg.norm(C, axis=0)
+    ok = (bn > 0) & (cn > 0)
+    d = np.ones_like(bn)
+    d[ok] = np.sqrt(bn[ok] / cn[ok])
+    A, B, C = A * d[None, :] / d[:, None], B / d[:, None], C * d[None, :]
+    Lc, Lo = _gramian_factors(A, B, C)
+    U, s, Vt = np.linalg.svd(Lo.T @ Lc)
+    if s[order - 1] <= 1e-14 * s[0]:
+        raise ValueError(f"order {order} keeps a state of Hankel singular value {s[order - 1]:.2e}")
+    sr = 1.0 / np.sqrt(s[:order])
+    T = Lc @ Vt[:order].T * sr  # balancing transformation (n, r) of the rescaled states
+    Ti = (sr[:, None] * U[:, :order].T) @ Lo.T  # its left inverse (r, n)
+    return Ti @ A @ T, Ti @ B, C @ T, s

@@ -3,10 +3,12 @@
 The identified eq. 5 models have order 19-20 with many zeros at |s| > 50, where the models were
 never validated. :func:`balanced_truncation` reduces the stable transient (A, B, C) of a
 :class:`~flexwing.model.PulseModel` by the square-root method (Gramians from scipy's Lyapunov
-solver, no slycot): C_W, C_Wdot and C_Wddot are kept, so the quasi-steady and added-mass lift
-are exact at every order. :func:`reduction_table` measures, order by order, what the reduction
-costs against the DNS the full model was validated on (the pulse, the sine runs' Bode points),
-and :func:`smallest_order` picks the smallest order within the validation targets.
+solver, no slycot; the project's one balanced truncation, in :mod:`flexwing.lti`, which the
+H-infinity design plant of :func:`flexwing.control.design_hinf` uses too): C_W, C_Wdot and
+C_Wddot are kept, so the quasi-steady and added-mass lift are exact at every order.
+:func:`reduction_table` measures, order by order, what the reduction costs against the DNS the
+full model was validated on (the pulse, the sine runs' Bode points), and :func:`smallest_order`
+picks the smallest order within the validation targets.
 
 For a stable system the H-infinity error of the transient is at most twice the sum of the
 discarded Hankel singular values (Glover 1984); the tests check it.
@@ -19,11 +21,10 @@ from dataclasses import replace
 
 import numpy as np
 import pandas as pd
-import scipy.linalg as sla
 import xarray as xr
 
 from .control.facts import transmission_zeros
-from .lti import rhp_zeros, wrap_degrees
+from .lti import balanced_truncation, hankel_singular_values, rhp_zeros, wrap_degrees
 from .model import PulseModel
 from .rom import frequency_response, relative_l2_error, simulate
 
@@ -34,52 +35,6 @@ __all__ = [
     "reduction_table",
     "smallest_order",
 ]
-
-
-def _sqrt_factor(W: np.ndarray) -> np.ndarray:
-    """L with L L^T = W for a symmetric positive semi-definite W (eigenvalues clipped at 0)."""
-    W = 0.5 * (W + W.T)
-    lam, U = np.linalg.eigh(W)
-    return U * np.sqrt(np.clip(lam, 0.0, None))
-
-
-def _gramian_factors(A, B, C):
-    if np.max(np.linalg.eigvals(A).real) >= 0.0:
-        raise ValueError("balanced truncation needs a stable transient (all poles Re < 0)")
-    Wc = sla.solve_continuous_lyapunov(A, -B @ B.T)
-    Wo = sla.solve_continuous_lyapunov(A.T, -C.T @ C)
-    return _sqrt_factor(Wc), _sqrt_factor(Wo)
-
-
-def hankel_singular_values(A, B, C) -> np.ndarray:
-    """Hankel singular values of the stable system (A, B, C), descending."""
-    Lc, Lo = _gramian_factors(*(np.atleast_2d(np.asarray(M, float)) for M in (A, B, C)))
-    return np.linalg.svd(Lo.T @ Lc, compute_uv=False)
-
-
-def balanced_truncation(A, B, C, order: int):
-    """(Ar, Br, Cr, hsv): the balanced realisation of (A, B, C) truncated to `order` states
-    (square-root method) and the Hankel singular values of the full system."""
-    A, B, C = (np.atleast_2d(np.asarray(M, float)) for M in (A, B, C))
-    n = A.shape[0]
-    if not 1 <= order <= n:
-        raise ValueError(f"order must be in 1..{n}, got {order}")
-    # a diagonal rescaling first, so that each state reaches the input and the output equally
-    # (|B_i| = |C_i|): the Gramians of a badly scaled realisation (an identified state 1e6
-    # times too small) would otherwise lose their small eigenvalues to round-off
-    bn, cn = np.linalg.norm(B, axis=1), np.linalg.norm(C, axis=0)
-    ok = (bn > 0) & (cn > 0)
-    d = np.ones_like(bn)
-    d[ok] = np.sqrt(bn[ok] / cn[ok])
-    A, B, C = A * d[None, :] / d[:, None], B / d[:, None], C * d[None, :]
-    Lc, Lo = _gramian_factors(A, B, C)
-    U, s, Vt = np.linalg.svd(Lo.T @ Lc)
-    if s[order - 1] <= 1e-14 * s[0]:
-        raise ValueError(f"order {order} keeps a state of Hankel singular value {s[order - 1]:.2e}")
-    sr = 1.0 / np.sqrt(s[:order])
-    T = Lc @ Vt[:order].T * sr  # balancing transformation (n, r) of the rescaled states
-    Ti = (sr[:, None] * U[:, :order].T) @ Lo.T  # its left inverse (r, n)
-    return Ti @ A @ T, Ti @ B, C @ T, s
 
 
 def reduce_model(model: PulseModel, order: int) -> PulseModel:

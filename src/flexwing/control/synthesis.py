@@ -12,6 +12,7 @@ import control
 import numpy as np
 import scipy.linalg as sla
 
+from ..lti import balanced_truncation, hankel_singular_values
 from ..model import PulseModel
 from ..rom import Rom, combine
 from .servo import Servo, loop_delay, models_of, sampled_plant
@@ -156,6 +157,18 @@ def _kinematic_controller(K: control.StateSpace, labels, *, dt, w_max, cl_scale,
     return _probed_controller(update, ns, labels, dt, states + [f"W_dot_{k}" for k in labels])
 
 
+def _truncated(G: control.StateSpace, order: int) -> control.StateSpace:
+    """The stable strictly proper G balanced-truncated to ``order`` states, or to its minimal
+    order where that is less: the Hankel singular values above sqrt(eps) times the largest
+    (the square-root method's floor: its Gramian factors resolve an eigenvalue to eps times
+    the largest, their square roots to sqrt(eps); smaller values are round-off)."""
+    A, B, C = (np.asarray(M, float) for M in (G.A, G.B, G.C))
+    hsv = hankel_singular_values(A, B, C)
+    order = min(order, int(np.sum(hsv > np.sqrt(np.finfo(float).eps) * hsv[0])))
+    Ar, Br, Cr, _ = balanced_truncation(A, B, C, order)
+    return control.StateSpace(Ar, Br, Cr, np.asarray(G.D, float))
+
+
 def design_hinf(
     model: PulseModel | Rom,
     *,
@@ -179,7 +192,8 @@ def design_hinf(
     exogenous input). The design plant therefore commands deflections: an actuator law
     W_ddot = omega_a^2 (W_cmd - W) - 2 zeta_a omega_a W_dot (``actuator_omega``,
     ``actuator_damping``) closes the integrators, scaled by ``w_max`` (input) and ``cl_scale``
-    (output), balanced-truncated to ``design_order`` states (python-control ``balred``), with
+    (output), balanced-truncated to ``design_order`` states (the one balanced truncation,
+    :func:`flexwing.lti.balanced_truncation`; lowered to the minimal order where less), with
     the loop's delay (the zero-order hold's half sample and the one-sample measurement delay,
     1.5 dt) as a first-order Pade factor. Weights: W1 = (s / s_peak + bandwidth) / (s +
     1e-4 bandwidth) on S (integral-like action below ``bandwidth``, ||S|| <= about s_peak),
@@ -208,9 +222,7 @@ def design_hinf(
     F[range(m), [st.index(f"W_dot_{k}") for k in labels]] = -2.0 * actuator_damping * actuator_omega
     G = control.StateSpace(A + B @ F, B * actuator_omega**2 * w_max / cl_scale, C, 0.0)
     if design_order < n:
-        with warnings.catch_warnings():  # an order above the minimal one is lowered to it
-            warnings.filterwarnings("ignore", r"(?s).*order of a minimal realization")
-            G = control.balred(G, int(design_order), method="truncate")
+        G = _truncated(G, int(design_order))
     order = int(G.nstates)
     tau = loop_delay(dt)
     Gd = control.series(G, control.ss(control.tf([-tau / 2, 1.0], [tau / 2, 1.0])))
