@@ -54,6 +54,24 @@ def servo(models):
     return fc.design_servo(fc.combine(models), dt=DT, **DESIGN)
 
 
+def test_the_designs_defaults_are_the_config_schemas():
+    """design_servo's and design_hinf's keyword defaults are those of the campaign schema's
+    control block (integral_time was 2.0 against the schema's 1.0): the schema is where a
+    default is defined, the library follows it."""
+    import inspect
+
+    import yaml
+
+    schema = yaml.safe_load((ROOT / "workflow" / "schemas" / "config.schema.yaml").read_text())
+    block = schema["properties"]["control"]["properties"]
+    for design, props in ((fc.design_servo, block), (fc.design_hinf, block["hinf"]["properties"])):
+        defaults = {k: p.default for k, p in inspect.signature(design).parameters.items()
+                    if p.default is not inspect.Parameter.empty and k != "inputs"}  # fmt: skip
+        assert defaults, design
+        for key, value in defaults.items():
+            assert props[key]["default"] == value, (design.__name__, key)
+
+
 def test_closed_loop_eigenvalues_are_the_lqr_and_estimator_ones(servo):
     rho = fc.design_checks(servo)["closed_loop_spectral_radius"]
     d = servo.design

@@ -28,7 +28,7 @@ def design_servo(
     w_max: float,
     w_ddot_max: float,
     cl_scale: float,
-    integral_time: float = 2.0,
+    integral_time: float = 1.0,
     noise_ratio: float = 1e-2,
 ) -> Servo:
     """LQG servo with integral action for lift tracking with the given inputs (all of the
