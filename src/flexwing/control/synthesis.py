@@ -58,17 +58,7 @@ def design_servo(
     kin = [st.index(f"W_{k}") for k in labels] + [st.index(f"W_dot_{k}") for k in labels]
     tr = [i for i in range(n) if i not in kin]
     iW = kin[:m]
-    # augmented design model X = [xi, z, e]
-    Aa = np.zeros((n + 2, n + 2))
-    Aa[:n, :n], Aa[n, :n], Aa[n + 1, n], Aa[n + 1, n + 1] = Phi, H, -dt, 1.0
-    Ba = np.vstack([Gam, np.zeros((2, m))])
-    Q = np.zeros((n + 2, n + 2))
-    Q[iW, iW] = 1.0 / w_max**2
-    Q[n, n] = 1.0 / cl_scale**2
-    Q[n + 1, n + 1] = 1.0 / (cl_scale * integral_time) ** 2
-    R = np.eye(m) / w_ddot_max**2
-    K, _, cl_poles = control.dlqr(Aa, Ba, Q, R, method="scipy")
-    K = np.asarray(K, float)
+    K, cl_poles = _servo_lqr(Phi, Gam, H, iW, dt, (w_max, w_ddot_max, cl_scale, integral_time))
     # steady deflections per unit lift: least weighted deflection with sum C_W,k W_k = 1
     C_W = np.array([mm.C_W for mm in models])
     W_ss = C_W / float(C_W @ C_W)
@@ -79,12 +69,7 @@ def design_servo(
     Phz = np.zeros((nx + 1, nx + 1))
     Phz[:nx, :nx], Phz[nx, :nx] = Phi[np.ix_(tr, tr)], H[0, tr]
     Gz = np.vstack([Gam[tr], np.zeros((1, m))])
-    Hm = np.zeros((1, nx + 1))
-    Hm[0, nx] = 1.0
-    qn = w_ddot_max**2 * np.eye(m)
-    rn = np.array([[(noise_ratio * cl_scale) ** 2]])
-    Pk = sla.solve_discrete_are(Phz.T, Hm.T, Gz @ qn @ Gz.T, rn)
-    M_cur = Pk @ Hm.T / (Hm @ Pk @ Hm.T + rn).item()  # current-estimate gain
+    M_cur, est_poles = _current_estimator(Phz, Gz, w_ddot_max**2, (noise_ratio * cl_scale) ** 2)
     Hkin = H[0, kin]
     Phk, Gak = Phi[np.ix_(kin, kin)], Gam[kin]
     ns = nx + 1 + 2 * m + 1  # controller state: [zeta predicted, W/W_dot, e]
@@ -112,9 +97,40 @@ def design_servo(
         "noise_ratio": noise_ratio,
         "W_per_unit_lift": [float(v) for v in W_ss],
         "lqr_poles_max_abs": float(np.max(np.abs(cl_poles))),
-        "estimator_poles_max_abs": float(np.max(np.abs(np.linalg.eigvals(Phz - Phz @ M_cur @ Hm)))),
+        "estimator_poles_max_abs": float(np.max(np.abs(est_poles))),
     }
     return Servo(ss=ctrl, plant=P, dt=dt, inputs=labels, design=design)
+
+
+def _servo_lqr(Phi, Gam, H, iW, dt: float, scales) -> tuple[np.ndarray, np.ndarray]:
+    """LQR gain and closed-loop poles of the servo's design model X = [xi, z, e] (plant states,
+    delayed lift, integral); ``scales`` = (w_max, w_ddot_max, cl_scale, integral_time) give
+    the Bryson weights, ``iW`` the indices of the deflections W in xi."""
+    w_max, w_ddot_max, cl_scale, integral_time = scales
+    n, m = Phi.shape[0], Gam.shape[1]
+    Aa = np.zeros((n + 2, n + 2))
+    Aa[:n, :n], Aa[n, :n], Aa[n + 1, n], Aa[n + 1, n + 1] = Phi, H, -dt, 1.0
+    Ba = np.vstack([Gam, np.zeros((2, m))])
+    Q = np.zeros((n + 2, n + 2))
+    Q[iW, iW] = 1.0 / w_max**2
+    Q[n, n] = 1.0 / cl_scale**2
+    Q[n + 1, n + 1] = 1.0 / (cl_scale * integral_time) ** 2
+    R = np.eye(m) / w_ddot_max**2
+    K, _, cl_poles = control.dlqr(Aa, Ba, Q, R, method="scipy")
+    return np.asarray(K, float), cl_poles
+
+
+def _current_estimator(Phz, Gz, q: float, r: float) -> tuple[np.ndarray, np.ndarray]:
+    """Kalman gain (current-estimate form) of zeta = [x, z] measured through its last entry,
+    process noise of variance q on each input of Gz and measurement noise of variance r; and
+    the estimator's poles."""
+    nz, m = Gz.shape
+    Hm = np.zeros((1, nz))
+    Hm[0, -1] = 1.0
+    rn = np.array([[r]])
+    Pk = sla.solve_discrete_are(Phz.T, Hm.T, Gz @ (q * np.eye(m)) @ Gz.T, rn)
+    M_cur = Pk @ Hm.T / (Hm @ Pk @ Hm.T + rn).item()
+    return M_cur, np.linalg.eigvals(Phz - Phz @ M_cur @ Hm)
 
 
 def _probed_controller(update, ns: int, labels, dt: float, states) -> control.StateSpace:
@@ -169,6 +185,23 @@ def _truncated(G: control.StateSpace, order: int) -> control.StateSpace:
     return control.StateSpace(Ar, Br, Cr, np.asarray(G.D, float))
 
 
+def _design_plant(models, omega_a: float, zeta_a: float, scales, order: int):
+    """The H-infinity design plant: the superposed models commanded in deflections through
+    the actuator law W_ddot = omega_a^2 (W_cmd - W) - 2 zeta_a omega_a W_dot, scaled by
+    ``scales`` = (w_max, cl_scale) (input, output), balanced-truncated to ``order`` states."""
+    w_max, cl_scale = scales
+    sys = combine(models).ss
+    st = list(sys.state_labels)
+    labels = [mm.input for mm in models]
+    n, m = sys.nstates, len(labels)
+    A, B, C = (np.asarray(M, float) for M in (sys.A, sys.B, sys.C))
+    F = np.zeros((m, n))
+    F[range(m), [st.index(f"W_{k}") for k in labels]] = -(omega_a**2)
+    F[range(m), [st.index(f"W_dot_{k}") for k in labels]] = -2.0 * zeta_a * omega_a
+    G = control.StateSpace(A + B @ F, B * omega_a**2 * w_max / cl_scale, C, 0.0)
+    return _truncated(G, int(order)) if order < n else G
+
+
 def design_hinf(
     model: PulseModel | Rom,
     *,
@@ -213,16 +246,8 @@ def design_hinf(
         raise ValueError(f"design_hinf: {', '.join(bad)} must be > 0")
     if s_peak <= 1.0:
         raise ValueError(f"design_hinf: s_peak must be > 1, got {s_peak}")
-    sys = combine(models).ss
-    st = list(sys.state_labels)
-    n, m = sys.nstates, len(labels)
-    A, B, C = (np.asarray(M, float) for M in (sys.A, sys.B, sys.C))
-    F = np.zeros((m, n))
-    F[range(m), [st.index(f"W_{k}") for k in labels]] = -(actuator_omega**2)
-    F[range(m), [st.index(f"W_dot_{k}") for k in labels]] = -2.0 * actuator_damping * actuator_omega
-    G = control.StateSpace(A + B @ F, B * actuator_omega**2 * w_max / cl_scale, C, 0.0)
-    if design_order < n:
-        G = _truncated(G, int(design_order))
+    m = len(labels)
+    G = _design_plant(models, actuator_omega, actuator_damping, (w_max, cl_scale), design_order)
     order = int(G.nstates)
     tau = loop_delay(dt)
     Gd = control.series(G, control.ss(control.tf([-tau / 2, 1.0], [tau / 2, 1.0])))
