@@ -25,7 +25,23 @@ def gust_prediction(servo: Servo, gust: GustLiftModel, t, v, n_samples: int | No
     (k < n_samples, default all within t) as the output disturbance of the designed loop
     (`simulate_loop`, r = 0). Returns the open- and closed-loop lift (``cl_open``,
     ``cl_closed``), the commands (``w_ddot``) and the fractions of the open loop's peak and
-    rms lift the loop removes (``peak_reduction``, ``rms_reduction``)."""
+    rms lift the loop removes (``peak_reduction``, ``rms_reduction``).
+
+    Parameters
+    ----------
+    servo : Servo
+    gust : GustLiftModel
+        The gust's disturbance model.
+    t, v : array_like
+        Times from 0 and the gust velocity at the leading edge.
+    n_samples : int, optional
+        Samples of the loop (default all within t).
+
+    Returns
+    -------
+    dict
+        ``cl_open``, ``cl_closed``, ``w_ddot``, ``peak_reduction``, ``rms_reduction``.
+    """
     t, v = np.asarray(t, float), np.asarray(v, float)
     n = int(np.floor(t[-1] / servo.dt + 1e-9)) + 1 if n_samples is None else int(n_samples)
     d = np.interp(np.arange(n) * servo.dt, t, gust.response(t, v))
@@ -45,7 +61,22 @@ def loop_comparison(run: xr.Dataset, servo: Servo, open_loop: xr.Dataset | None 
     reference samples (`simulate_loop`) and, given the same disturbance with the loop open
     (`open_loop`, a run file), by its lift as the output disturbance. Variables ``r``,
     ``cl_dns``, ``cl_rom`` (and ``cl_open``) (sample) and ``w_ddot_dns``, ``w_ddot_rom``,
-    ``W_dns``, ``W_rom`` (input, sample)."""
+    ``W_dns``, ``W_rom`` (input, sample).
+
+    Parameters
+    ----------
+    run : xarray.Dataset
+        The closed-loop DNS run file.
+    servo : Servo
+        The controller it ran and its sampled plant.
+    open_loop : xarray.Dataset, optional
+        The same disturbance with the loop open (a run file).
+
+    Returns
+    -------
+    xarray.Dataset
+        The variables above, with ``sample_time`` and ``input`` coordinates.
+    """
     t = np.asarray(run["time"].values, float)
     every = int(round(servo.dt / float(t[1] - t[0])))
     n = int(run.sizes["sample"]) if "sample" in run.dims else (t.size - 1) // every + 1
@@ -88,7 +119,22 @@ def loop_metrics(cmp: xr.Dataset, *, settle_fraction: float = 0.2) -> dict:
     reference (relative L2 over the record, as `rom.relative_l2_error`), the commands' too,
     the steady tracking error (mean over the last ``settle_fraction`` of the record, as a
     fraction of the final reference), the largest deflection and, with an open-loop run
-    (``cl_open``), the fractions of its peak and rms lift the loop removes (DNS and model)."""
+    (``cl_open``), the fractions of its peak and rms lift the loop removes (DNS and model).
+
+    Parameters
+    ----------
+    cmp : xarray.Dataset
+        A :func:`loop_comparison`.
+    settle_fraction : float
+        Fraction of the record the steady error is taken over.
+
+    Returns
+    -------
+    dict
+        ``dns_vs_rom_nrmse_cl``, ``dns_vs_rom_nrmse_u``, ``tracking_nrmse_dns``,
+        ``tracking_nrmse_rom``, ``steady_error``, ``W_abs_max``, ``w_ddot_abs_max``,
+        ``peak_reduction``, ``rms_reduction`` (and ``_rom`` ones with an open-loop run).
+    """
     r, cd, cr = (np.asarray(cmp[v].values, float) for v in ("r", "cl_dns", "cl_rom"))
     ud, ur = np.asarray(cmp["w_ddot_dns"].values), np.asarray(cmp["w_ddot_rom"].values)
     tail = slice(int((1.0 - settle_fraction) * r.size), None)
@@ -119,7 +165,23 @@ def off_design_metrics(run: xr.Dataset, designed: Servo, there: Servo) -> dict:
     operating point's models (`designed`) run at another, against the designed loop
     (`loop_metrics` of `loop_comparison(run, designed)`: the tracking error, the DNS against the
     loop it was designed for), and the design checks of the same controller on the models of
-    the point it runs at (`there`: its stability and disk margins there, prefixed ``there_``)."""
+    the point it runs at (`there`: its stability and disk margins there, prefixed ``there_``).
+
+    Parameters
+    ----------
+    run : xarray.Dataset
+        The closed-loop DNS at the other point.
+    designed : Servo
+        The controller with the models it was designed on.
+    there : Servo
+        The same controller with the models of the point it ran at.
+
+    Returns
+    -------
+    dict
+        :func:`loop_metrics`, and ``there_stable``, ``there_disk_gain_margin_db_min``,
+        ``there_disk_phase_margin_deg_min``, ``there_S_peak``.
+    """
     out = loop_metrics(loop_comparison(run, designed))
     checks = design_checks(there)
     keep = ("stable", "disk_gain_margin_db_min", "disk_phase_margin_deg_min", "S_peak")

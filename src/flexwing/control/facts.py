@@ -34,7 +34,18 @@ def _pencil_eigenvalues(A, B, C, D) -> np.ndarray:
 
 
 def transmission_zeros(model: PulseModel) -> np.ndarray:
-    """Finite zeros of H_W (= those of the eq. 5 system W_ddot -> C_L), Rosenbrock pencil."""
+    """Finite zeros of H_W (= those of the eq. 5 system W_ddot -> C_L), Rosenbrock pencil.
+
+    Parameters
+    ----------
+    model : PulseModel
+        The eq. 5 model.
+
+    Returns
+    -------
+    ndarray
+        The finite zeros, complex, by decreasing real part.
+    """
     ss = model.ss
     A, B, C, D = (np.asarray(M, dtype=float) for M in (ss.A, ss.B, ss.C, ss.D))
     z = _pencil_eigenvalues(A, B, C, D)
@@ -47,7 +58,18 @@ def transmission_zeros(model: PulseModel) -> np.ndarray:
 def transmission_zeros_of(sys: control.StateSpace) -> np.ndarray:
     """Finite transmission zeros of a discrete square or single-output system outside the unit
     circle (non-minimum-phase), from the Rosenbrock pencil; for several inputs, the zeros
-    common to all channels (a zero of every column)."""
+    common to all channels (a zero of every column).
+
+    Parameters
+    ----------
+    sys : control.StateSpace
+        A discrete system (a sampled plant).
+
+    Returns
+    -------
+    ndarray
+        The non-minimum-phase zeros (|z| > 1), complex; those common to all inputs.
+    """
     A, B, C, D = (np.asarray(M, float) for M in (sys.A, sys.B, sys.C, sys.D))
     common = None
     for j in range(B.shape[1]):
@@ -78,6 +100,22 @@ def control_facts(
     lift of opposite sign), ``delay_group`` (low-frequency group delay -C_Wdot/C_W),
     ``delay_allpass`` (sum of 2 Re z/|z|^2 over RHP zeros: the Pade reading of a delay) and
     ``delay_like`` (no added mass and |D_wdot| < ``delay_tol`` |C_W| x 1 convective time).
+
+    Parameters
+    ----------
+    model : PulseModel or Rom
+        The model (a Rom: each of its input's models).
+    rhp_tol : float
+        Relative tolerance of the right-half-plane test (:func:`flexwing.lti.rhp_zeros`).
+    delay_tol : float
+        Threshold of ``delay_like`` on |D_wdot| / |C_W|.
+    omega_hf : float, optional
+        Frequency of ``hf_gain`` and ``hf_phase_deg``.
+
+    Returns
+    -------
+    dict
+        The facts above (a dict of them per input label for a Rom).
     """
     if isinstance(model, Rom):
         return {

@@ -34,7 +34,17 @@ def closed_loop(servo: Servo) -> control.StateSpace:
     The controller's copies of W and W_dot (it integrates its own commands) equal the plant's
     when both start from rest, so they are merged with the plant's: the closed loop's states
     are the plant's, the delayed lift, the estimator's and the integral (without the merge the
-    copies' differences would add uncontrollable eigenvalues at 1)."""
+    copies' differences would add uncontrollable eigenvalues at 1).
+
+    Parameters
+    ----------
+    servo : Servo
+
+    Returns
+    -------
+    control.StateSpace
+        The closed loop (sample time ``servo.dt``), inputs [r, d].
+    """
     Pd = _delayed_plant(servo.plant)
     K = servo.ss
     nP = Pd.nstates
@@ -115,13 +125,30 @@ def _input_loop(servo: Servo, i: int) -> control.StateSpace:
 
 def output_loop(servo: Servo) -> control.StateSpace:
     """Loop transfer at the plant output (r = 0), L_o = -K_y P_delayed: one loop, since the
-    plant has one output; S = 1/(1 + L_o)."""
+    plant has one output; S = 1/(1 + L_o).
+
+    Parameters
+    ----------
+    servo : Servo
+
+    Returns
+    -------
+    control.StateSpace
+        L_o, one input and one output.
+    """
     Pd = _delayed_plant(servo.plant)
     Ky = servo.ss[:, 1]
     return -control.series(Ky, Pd)
 
 
 def _eval(sys: control.StateSpace, z: np.ndarray) -> np.ndarray:
+    """C (zI - A)^-1 B + D of a single-input, single-output system at the points z, by LU.
+
+    Not python-control's ``sys(z)`` / ``evaluate``: that goes through slycot's TB05AD, which
+    on these loops (integrators near z = 1, condition numbers to 1e11) is 1e2 times further
+    from an extended-precision reference and differs from this by up to 3.5e-5 (relative)
+    at the design checks' lowest frequencies; python-control's own fallback without slycot
+    is this very solve."""
     A, B, C, D = (np.asarray(M, float) for M in (sys.A, sys.B, sys.C, sys.D))
     n = A.shape[0]
     z = np.atleast_1d(np.asarray(z, complex))
@@ -137,7 +164,20 @@ def design_checks(servo: Servo) -> dict:
     constraint); the bandwidth (|S| first at 1/sqrt(2)) and its limit from the common RHP
     zeros and the loop's delay. Disk margins rather than classical ones: with several
     actuators the loop at one input has open-loop poles outside the unit circle (the other
-    loops' integral action), where crossing-based margins mislead."""
+    loops' integral action), where crossing-based margins mislead.
+
+    Parameters
+    ----------
+    servo : Servo
+
+    Returns
+    -------
+    dict
+        ``stable``, ``closed_loop_spectral_radius``, ``disk_gain_margin_db_<label>`` and
+        ``disk_phase_margin_deg_<label>`` (and their ``_min`` and ``_output``), ``S_peak``,
+        ``S_peak_omega``, ``rhp_zeros_z``, ``rhp_zeros_s``, ``S_at_rhp_zeros``, ``bandwidth``,
+        ``bandwidth_limit``.
+    """
     cl = closed_loop(servo)
     rho = float(np.max(np.abs(np.linalg.eigvals(np.asarray(cl.A, float)))))
     out = {"closed_loop_spectral_radius": rho, "stable": rho < 1.0}
@@ -171,6 +211,18 @@ def design_checks(servo: Servo) -> dict:
 
 
 def sensitivity(servo: Servo, omega) -> np.ndarray:
-    """|S| = |1/(1 + L_o)| of the output loop at the frequencies omega (on the unit circle)."""
+    """|S| = |1/(1 + L_o)| of the output loop at the frequencies omega (on the unit circle).
+
+    Parameters
+    ----------
+    servo : Servo
+    omega : array_like
+        Frequencies (rad per c/U), below pi / dt.
+
+    Returns
+    -------
+    ndarray
+        |S| at omega.
+    """
     omega = np.asarray(omega, float)
     return np.abs(1.0 / (1.0 + _eval(output_loop(servo), np.exp(1j * omega * servo.dt))))

@@ -44,11 +44,35 @@ class Servo:
 
 def loop_delay(dt: float) -> float:
     """The loop's delay with the sample time dt: the hold's half sample and the measurement's
-    sample (the controller reads the lift of the previous sample)."""
+    sample (the controller reads the lift of the previous sample).
+
+    Parameters
+    ----------
+    dt : float
+        The sample time.
+
+    Returns
+    -------
+    float
+        The delay, 1.5 dt.
+    """
     return 1.5 * dt
 
 
 def models_of(model: PulseModel | Rom, inputs: Sequence[str] | None) -> list[PulseModel]:
+    """The models of the given inputs (all of the model's by default).
+
+    Parameters
+    ----------
+    model : PulseModel or Rom
+        The model(s).
+    inputs : sequence of str, optional
+        Input labels to select, in this order (default all).
+
+    Returns
+    -------
+    list of PulseModel
+    """
     models = model.models if isinstance(model, Rom) else [model]
     if inputs is None:
         return list(models)
@@ -61,7 +85,20 @@ def models_of(model: PulseModel | Rom, inputs: Sequence[str] | None) -> list[Pul
 
 def sampled_plant(models: Sequence[PulseModel], dt: float) -> control.StateSpace:
     """Zero-order-hold sampling (exact) of the superposed eq. 5 models: inputs W_ddot_<label>,
-    output C_L, states as in :attr:`flexwing.rom.Rom.ss`."""
+    output C_L, states as in :attr:`flexwing.rom.Rom.ss`.
+
+    Parameters
+    ----------
+    models : sequence of PulseModel
+        One model per input.
+    dt : float
+        The sample time.
+
+    Returns
+    -------
+    control.StateSpace
+        The discrete plant (sample time dt).
+    """
     sys = combine(list(models)).ss
     n, m = sys.nstates, sys.ninputs
     M = np.zeros((n + m, n + m))
@@ -75,7 +112,16 @@ def sampled_plant(models: Sequence[PulseModel], dt: float) -> control.StateSpace
 
 def to_discrete(servo: Servo) -> DiscreteLTI:
     """The controller as plain arrays (the file the closed-loop DNS reads), its design
-    record in the attributes."""
+    record in the attributes.
+
+    Parameters
+    ----------
+    servo : Servo
+
+    Returns
+    -------
+    DiscreteLTI
+    """
     K = servo.ss
     attrs = {f"design_{k}": (json.dumps(v) if isinstance(v, list | dict) else v)
              for k, v in servo.design.items()}  # fmt: skip
@@ -86,7 +132,19 @@ def to_discrete(servo: Servo) -> DiscreteLTI:
 
 
 def servo_from(ctrl: DiscreteLTI, model: PulseModel | Rom) -> Servo:
-    """A Servo from a controller file's arrays and the models it was designed on."""
+    """A Servo from a controller file's arrays and the models it was designed on.
+
+    Parameters
+    ----------
+    ctrl : DiscreteLTI
+        A controller file's arrays and attributes.
+    model : PulseModel or Rom
+        The models of its outputs' inputs.
+
+    Returns
+    -------
+    Servo
+    """
     labels = [o.removeprefix("W_ddot_") for o in ctrl.outputs]
     models = models_of(model, labels)
     m, ns = len(labels), ctrl.A.shape[0]

@@ -44,6 +44,25 @@ def design_servo(
     integrates its own commands. A Kalman filter (current-estimate form) estimates the
     transients and the delayed lift from z_k, with process noise on W_ddot and measurement
     noise of variance noise_ratio^2 cl_scale^2 per unit of process noise w_ddot_max^2.
+
+    Parameters
+    ----------
+    model : PulseModel or Rom
+        The models of the actuators (strictly proper: C_Wddot = 0).
+    dt : float
+        The sample time.
+    inputs : sequence of str, optional
+        The actuators' input labels (default all of the model's).
+    w_max, w_ddot_max, cl_scale, integral_time : float
+        The Bryson scales above (integral_time's default is the config schema's).
+    noise_ratio : float
+        The measurement noise's standard deviation per cl_scale.
+
+    Returns
+    -------
+    Servo
+        The controller (states: the estimates, W and W_dot of each input, the integral), its
+        sampled plant and the design record.
     """
     models = models_of(model, inputs)
     labels = [m.input for m in models]
@@ -70,22 +89,7 @@ def design_servo(
     Phz[:nx, :nx], Phz[nx, :nx] = Phi[np.ix_(tr, tr)], H[0, tr]
     Gz = np.vstack([Gam[tr], np.zeros((1, m))])
     M_cur, est_poles = _current_estimator(Phz, Gz, w_ddot_max**2, (noise_ratio * cl_scale) ** 2)
-    Hkin = H[0, kin]
-    Phk, Gak = Phi[np.ix_(kin, kin)], Gam[kin]
-    ns = nx + 1 + 2 * m + 1  # controller state: [zeta predicted, W/W_dot, e]
-
-    def update(s, r, z):
-        zeta, xk, e = s[: nx + 1], s[nx + 1 : nx + 1 + 2 * m], s[-1]
-        zc = zeta + M_cur[:, 0] * (z - zeta[nx])
-        X = np.zeros(n + 2)
-        X[tr], X[kin], X[n], X[n + 1] = zc[:nx], xk, zc[nx], e
-        u = -K @ (X - Xss * r)
-        zeta_next = Phz @ zc + np.concatenate([Gam[tr] @ u, [Hkin @ xk]])
-        s_next = np.concatenate([zeta_next, Phk @ xk + Gak @ u, [e + dt * (r - z)]])
-        return s_next, u
-
-    states = [f"xhat{i + 1}" for i in range(nx)] + ["C_L_prev_hat"] + [st[i] for i in kin]
-    ctrl = _probed_controller(update, ns, labels, dt, states + ["integral"])
+    ctrl = _lqg_controller(P, labels, dt, (K, Xss, M_cur), (tr, kin, Phz))
     design = {
         "kind": "lqg_servo",
         "inputs": labels,
@@ -131,6 +135,34 @@ def _current_estimator(Phz, Gz, q: float, r: float) -> tuple[np.ndarray, np.ndar
     Pk = sla.solve_discrete_are(Phz.T, Hm.T, Gz @ (q * np.eye(m)) @ Gz.T, rn)
     M_cur = Pk @ Hm.T / (Hm @ Pk @ Hm.T + rn).item()
     return M_cur, np.linalg.eigvals(Phz - Phz @ M_cur @ Hm)
+
+
+def _lqg_controller(P, labels, dt: float, gains, layout) -> control.StateSpace:
+    """The LQG servo's controller: the sample update of the current estimate and the
+    controller's own W and W_dot (``gains`` = (K, Xss, M_cur): the LQR gain, the equilibrium
+    per unit reference and the Kalman gain; ``layout`` = (tr, kin, Phz): the plant's transient
+    and kinematic state indices and the estimator's model), probed into a StateSpace."""
+    K, Xss, M_cur = gains
+    tr, kin, Phz = layout
+    Phi, Gam, H = (np.asarray(M, float) for M in (P.A, P.B, P.C))
+    st = list(P.state_labels)
+    n, m, nx = Phi.shape[0], Gam.shape[1], len(tr)
+    Hkin = H[0, kin]
+    Phk, Gak = Phi[np.ix_(kin, kin)], Gam[kin]
+    ns = nx + 1 + 2 * m + 1  # controller state: [zeta predicted, W/W_dot, e]
+
+    def update(s, r, z):
+        zeta, xk, e = s[: nx + 1], s[nx + 1 : nx + 1 + 2 * m], s[-1]
+        zc = zeta + M_cur[:, 0] * (z - zeta[nx])
+        X = np.zeros(n + 2)
+        X[tr], X[kin], X[n], X[n + 1] = zc[:nx], xk, zc[nx], e
+        u = -K @ (X - Xss * r)
+        zeta_next = Phz @ zc + np.concatenate([Gam[tr] @ u, [Hkin @ xk]])
+        s_next = np.concatenate([zeta_next, Phk @ xk + Gak @ u, [e + dt * (r - z)]])
+        return s_next, u
+
+    states = [f"xhat{i + 1}" for i in range(nx)] + ["C_L_prev_hat"] + [st[i] for i in kin]
+    return _probed_controller(update, ns, labels, dt, states + ["integral"])
 
 
 def _probed_controller(update, ns: int, labels, dt: float, states) -> control.StateSpace:
@@ -202,6 +234,19 @@ def _design_plant(models, omega_a: float, zeta_a: float, scales, order: int):
     return _truncated(G, int(order)) if order < n else G
 
 
+def _mixsyn(Gd, m: int, bandwidth, s_peak, control_weight, t_omega):
+    """python-control's ``mixsyn`` of the design plant Gd (m inputs) with design_hinf's
+    weights W1 on S, control_weight on K S and W3 on T; the controller and its gamma."""
+    s = control.tf("s")
+    W1 = control.ss((s / s_peak + bandwidth) / (s + 1e-4 * bandwidth))
+    W2 = control.ss([], [], [], control_weight * np.eye(m))
+    W3 = control.ss((s / t_omega + 1.0 / s_peak) / (s / (50.0 * t_omega) + 1.0))
+    with warnings.catch_warnings():  # python-control's own augw still calls connect()
+        warnings.filterwarnings("ignore", "connect\\(\\) is deprecated", FutureWarning)
+        K, _, (gamma, _) = control.mixsyn(Gd, W1, W2, W3)
+    return K, gamma
+
+
 def design_hinf(
     model: PulseModel | Rom,
     *,
@@ -235,6 +280,29 @@ def design_hinf(
     ``t_omega``, where the models were not validated). The continuous controller is sampled
     by Tustin's rule and run with the actuator law inside the controller
     (:func:`_kinematic_controller`); the design checks use the full sampled plant.
+
+    Parameters
+    ----------
+    model : PulseModel or Rom
+        The models of the actuators.
+    dt : float
+        The sample time.
+    inputs : sequence of str, optional
+        The actuators' input labels (default all of the model's).
+    w_max, cl_scale : float
+        Input and output scales.
+    bandwidth, s_peak, control_weight, t_omega : float
+        The weights above (s_peak > 1).
+    actuator_omega, actuator_damping : float
+        The actuator law's natural frequency and damping ratio.
+    design_order : int
+        States of the balanced-truncated design plant.
+
+    Returns
+    -------
+    Servo
+        The sampled controller (its state labels in ``design["states"]``), the full sampled
+        plant and the design record (``gamma`` the H-infinity norm achieved).
     """
     models = models_of(model, inputs)
     labels = [m.input for m in models]
@@ -251,13 +319,7 @@ def design_hinf(
     order = int(G.nstates)
     tau = loop_delay(dt)
     Gd = control.series(G, control.ss(control.tf([-tau / 2, 1.0], [tau / 2, 1.0])))
-    s = control.tf("s")
-    W1 = control.ss((s / s_peak + bandwidth) / (s + 1e-4 * bandwidth))
-    W2 = control.ss([], [], [], control_weight * np.eye(m))
-    W3 = control.ss((s / t_omega + 1.0 / s_peak) / (s / (50.0 * t_omega) + 1.0))
-    with warnings.catch_warnings():  # python-control's own augw still calls connect()
-        warnings.filterwarnings("ignore", "connect\\(\\) is deprecated", FutureWarning)
-        K, _, (gamma, _) = control.mixsyn(Gd, W1, W2, W3)
+    K, gamma = _mixsyn(Gd, m, bandwidth, s_peak, control_weight, t_omega)
     ctrl = _kinematic_controller(K, labels, dt=dt, w_max=w_max, cl_scale=cl_scale,
                                  omega_a=actuator_omega, zeta_a=actuator_damping)  # fmt: skip
     design = {
