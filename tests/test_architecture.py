@@ -112,14 +112,23 @@ def test_the_graph_is_read():
         # the control package's modules, one way: facts <- servo <- synthesis, loops <- comparison
         (
             "flexwing.control.facts",
-            ["flexwing.control.servo", "flexwing.control.synthesis", "flexwing.control.loops",
-             "flexwing.control.comparison", "flexwing.reduction"],
-        ),  # fmt: skip
+            [
+                "flexwing.control.servo",
+                "flexwing.control.synthesis",
+                "flexwing.control.loops",
+                "flexwing.control.comparison",
+                "flexwing.reduction",
+            ],
+        ),
         (
             "flexwing.control.servo",
-            ["flexwing.control.facts", "flexwing.control.synthesis", "flexwing.control.loops",
-             "flexwing.control.comparison"],
-        ),  # fmt: skip
+            [
+                "flexwing.control.facts",
+                "flexwing.control.synthesis",
+                "flexwing.control.loops",
+                "flexwing.control.comparison",
+            ],
+        ),
         (
             "flexwing.control.synthesis",
             ["flexwing.control.loops", "flexwing.control.comparison"],

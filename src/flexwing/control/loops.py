@@ -39,6 +39,7 @@ def closed_loop(servo: Servo) -> control.StateSpace:
     Parameters
     ----------
     servo : Servo
+        The controller and the sampled plant it closes the loop around.
 
     Returns
     -------
@@ -130,6 +131,7 @@ def output_loop(servo: Servo) -> control.StateSpace:
     Parameters
     ----------
     servo : Servo
+        The controller (its lift input) and the sampled plant.
 
     Returns
     -------
