@@ -9,6 +9,7 @@ from __future__ import annotations
 from dataclasses import replace
 from pathlib import Path
 
+import control
 import numpy as np
 import pytest
 import scipy.linalg as sla
@@ -51,6 +52,24 @@ def models():
 @pytest.fixture(scope="module")
 def servo(models):
     return fc.design_servo(fc.combine(models), dt=DT, **DESIGN)
+
+
+def test_the_designs_defaults_are_the_config_schemas():
+    """design_servo's and design_hinf's keyword defaults are those of the campaign schema's
+    control block (integral_time was 2.0 against the schema's 1.0): the schema is where a
+    default is defined, the library follows it."""
+    import inspect
+
+    import yaml
+
+    schema = yaml.safe_load((ROOT / "workflow" / "schemas" / "config.schema.yaml").read_text())
+    block = schema["properties"]["control"]["properties"]
+    for design, props in ((fc.design_servo, block), (fc.design_hinf, block["hinf"]["properties"])):
+        defaults = {k: p.default for k, p in inspect.signature(design).parameters.items()
+                    if p.default is not inspect.Parameter.empty and k != "inputs"}  # fmt: skip
+        assert defaults, design
+        for key, value in defaults.items():
+            assert props[key]["default"] == value, (design.__name__, key)
 
 
 def test_closed_loop_eigenvalues_are_the_lqr_and_estimator_ones(servo):
@@ -99,6 +118,27 @@ def test_sensitivity_is_one_at_a_single_actuators_rhp_zero(models):
     assert c["rhp_zeros_s"][0].real == pytest.approx(z_cont[0].real, rel=1e-2)
     # interpolation: S = 1/(1 + L) and L(z) = 0 at a zero of the plant, for any controller
     assert c["S_at_rhp_zeros"][0] == pytest.approx(1.0, abs=1e-6)
+
+
+def test_simulate_loop_is_the_closed_loops_state_recursion(servo):
+    """simulate_loop (python-control's forced_response on the discrete closed loop) gives the
+    samples of the recursion x[k+1] = A x[k] + B v[k], y[k] = C x[k] + D v[k] from rest, to
+    round-off, with and without a disturbance and on records of one and two samples."""
+    cl = fc.closed_loop(servo)
+    A, B, C, D = (np.asarray(M, float) for M in (cl.A, cl.B, cl.C, cl.D))
+    rng = np.random.default_rng(7)
+    for n, with_d in ((300, True), (300, False), (2, True), (1, True)):
+        r = 0.0032 * rng.standard_normal(n)
+        d = 0.001 * rng.standard_normal(n) if with_d else None
+        v = np.vstack([r, np.zeros(n) if d is None else d])
+        x, y = np.zeros(A.shape[0]), np.empty((C.shape[0], n))
+        for k in range(n):
+            y[:, k] = C @ x + D @ v[:, k]
+            x = A @ x + B @ v[:, k]
+        cl_k, u_k = fc.simulate_loop(servo, r, d)
+        assert type(cl_k) is np.ndarray and u_k.shape == (len(servo.inputs), n)
+        np.testing.assert_allclose(cl_k, y[0], rtol=1e-12, atol=1e-12 * np.max(np.abs(y[0])))
+        np.testing.assert_allclose(u_k, y[1:], rtol=1e-12, atol=1e-12 * np.max(np.abs(y[1:])))
 
 
 def test_gust_prediction_is_the_designed_loop_driven_by_the_gust_model(servo):
@@ -211,6 +251,26 @@ def hinf(models):
     default weights the phase margin at the mode-2 input is 40 deg; half the bandwidth and
     twice the control weight give 46."""
     return fc.design_hinf(fc.combine(models), dt=DT, bandwidth=1.0, control_weight=2.0, **HINF)
+
+
+def test_hinf_design_plant_is_the_projects_balanced_truncation(models, hinf):
+    """design_hinf reduces its design plant with flexwing.lti.balanced_truncation (the one of
+    flexwing.reduction), lowered to the minimal order: these models' 12-state design plant has
+    two Hankel singular values at round-off (1e-17 of the largest) and two at the method's
+    floor (5e-9, below sqrt(eps)), so the default order 10 comes out 8."""
+    from flexwing.lti import hankel_singular_values
+    from flexwing.reduction import balanced_truncation
+
+    assert balanced_truncation is fc.synthesis.balanced_truncation
+    assert hinf.design["design_order"] == 8
+    G = fc.synthesis._truncated(control.ss(-np.diag([1.0, 2.0, 3.0]), np.ones((3, 1)),
+                                           np.ones((1, 3)), 0.0), 2)  # fmt: skip
+    assert G.nstates == 2
+    hsv = hankel_singular_values(-np.diag([1.0, 2.0, 3.0]), np.ones((3, 1)), np.ones((1, 3)))
+    # Glover's bound on the truncation's H-infinity error
+    w = np.logspace(-3, 3, 400)
+    full = np.sum(1.0 / (1j * w[:, None] + [1.0, 2.0, 3.0]), axis=1)
+    assert np.max(np.abs(full - G(1j * w))) <= 2.0 * hsv[2] * (1 + 1e-9)
 
 
 def test_hinf_servo_passes_the_design_checks(hinf):
