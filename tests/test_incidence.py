@@ -240,7 +240,7 @@ def test_default_grid_incidence_lift_slope_matches_the_finest_incidence_grid(def
     against the finest grid run for incidence (566 x 452, dx_min 0.0053, the plate pitched),
     4.20 per rad, 2 % (the five grids of that study spread by 1.7 %); below 2 pi / beta.
     Measured: 4.2256 (+0.6 %), 3 min with the mirror test."""
-    from flexwing.steady import flat_plate_slope
+    from flexwing.theory import flat_plate_slope
 
     _, runs, _ = default_turned
     up = runs["0.2_a1"]

@@ -1,14 +1,12 @@
-"""Steady lift (validation check 6): the momentum-balance force, thin-airfoil references, and the
-steady run of a held plate."""
+"""Steady lift (validation check 6): the momentum-balance force and the steady run of a held
+plate (the thin-airfoil references are tested in test_theory.py)."""
 
 import math
-import warnings
 
 import numpy as np
 import pytest
 from bounds import holdout_tol, lstsq_coef_tol, lstsq_tol
 from conftest import ROOT
-from scipy import integrate
 
 from flexwing import plots
 from flexwing.cases import steady_case, study_grid_names
@@ -17,15 +15,12 @@ from flexwing.dns.forces import control_volume_forces
 from flexwing.dns.run import run_steady
 from flexwing.steady import (
     THICKNESS_LAWS,
-    flat_plate_slope,
-    glauert_lift,
-    inviscid_reference,
     steady_coefficients,
     steady_table,
     thickness_trend,
     thickness_trend_table,
-    thin_airfoil_camber_lift,
 )
+from flexwing.theory import flat_plate_slope
 
 
 def _vortex_field(gamma_ccw: float, n: int = 601):
@@ -65,30 +60,6 @@ def test_momentum_balance_face_outside_grid_is_an_error():
     one = np.ones((11, 11))
     with pytest.raises(ValueError, match="outside"):
         control_volume_forces(x, x, one, one, one, one, 0.0, 1.0, (-1, 2, -1, 2))
-
-
-def test_thin_airfoil_closed_form_matches_glauert_quadrature_and_literature():
-    """Reference: the anchors' table (+11.19, -12.01, +16.68, -17.39, +20.85, -21.46) and an
-    independent quadrature of Glauert's A0, A1 for the slope W k pi cos(k pi x); 5e-3 (the
-    table's digits) / quad's accuracy."""
-    table = [11.19, -12.01, 16.68, -17.39, 20.85, -21.46]
-    epsabs, eps = 1e-12, np.finfo(float).eps
-    for k, ref in enumerate(table, start=1):
-        closed = thin_airfoil_camber_lift(k)
-        with warnings.catch_warnings():  # quad reaching its epsabs is part of the check
-            warnings.simplefilter("error", integrate.IntegrationWarning)
-            quad = glauert_lift(lambda x, k=k: k * math.pi * math.cos(k * math.pi * x),
-                                epsabs=epsabs, epsrel=0.0)  # fmt: skip
-        assert closed == pytest.approx(ref, abs=5e-3)
-        # bound: C_L = 2 pi alpha - 2 i0 + 2 i1, each integral to quad's epsabs, and the closed
-        # form 2 k pi^2 (sin z J1 - cos z J0) to a few eps of its terms
-        assert closed == pytest.approx(quad, abs=4 * epsabs + 8 * k * math.pi**2 * eps)
-    # the flat plate: 2 pi per radian, and Prandtl-Glauert at M = 0.2
-    assert glauert_lift(lambda x: 0.0, alpha=1.0) == pytest.approx(2 * math.pi, rel=1e-12)
-    assert flat_plate_slope(0.2) == pytest.approx(2 * math.pi / math.sqrt(0.96), rel=1e-12)
-    assert inviscid_reference("mode2", 0.0) == pytest.approx(-12.01, abs=5e-3)
-    with pytest.raises(ValueError):
-        thin_airfoil_camber_lift(0)
 
 
 TINY_STEADY = {

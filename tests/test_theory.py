@@ -1,16 +1,26 @@
 """flexwing.theory.theodorsen_lift against Theodorsen's lift written independently: C(k) from
 the Bessel functions of the first and second kind (F + iG, Theodorsen 1935), the classical
-dimensional lift of a plunging and pitching thin aerofoil, and tabulated values of C(k)."""
+dimensional lift of a plunging and pitching thin aerofoil, and tabulated values of C(k); the
+steady thin-airfoil references against the literature and a quadrature."""
 
 from __future__ import annotations
 
 import math
+import warnings
 
 import numpy as np
 import pytest
+from scipy import integrate
 from scipy.special import j0, j1, y0, y1
 
-from flexwing.theory import theodorsen, theodorsen_lift
+from flexwing.theory import (
+    flat_plate_slope,
+    glauert_lift,
+    inviscid_reference,
+    theodorsen,
+    theodorsen_lift,
+    thin_airfoil_camber_lift,
+)
 
 EPS = np.finfo(float).eps
 
@@ -103,3 +113,27 @@ def test_sears_function_at_its_limits():
         asym = np.exp(-1j * np.pi / 4) / np.sqrt(2 * np.pi * k)
         assert abs(sears(k) * np.exp(-1j * k) / asym - 1) < 0.13 / k
     assert abs(gust_over_plunge(1e-4) - 1) < 1e-3
+
+
+def test_thin_airfoil_closed_form_matches_glauert_quadrature_and_literature():
+    """Reference: the anchors' table (+11.19, -12.01, +16.68, -17.39, +20.85, -21.46) and an
+    independent quadrature of Glauert's A0, A1 for the slope W k pi cos(k pi x); 5e-3 (the
+    table's digits) / quad's accuracy."""
+    table = [11.19, -12.01, 16.68, -17.39, 20.85, -21.46]
+    epsabs, eps = 1e-12, np.finfo(float).eps
+    for k, ref in enumerate(table, start=1):
+        closed = thin_airfoil_camber_lift(k)
+        with warnings.catch_warnings():  # quad reaching its epsabs is part of the check
+            warnings.simplefilter("error", integrate.IntegrationWarning)
+            quad = glauert_lift(lambda x, k=k: k * math.pi * math.cos(k * math.pi * x),
+                                epsabs=epsabs, epsrel=0.0)  # fmt: skip
+        assert closed == pytest.approx(ref, abs=5e-3)
+        # bound: C_L = 2 pi alpha - 2 i0 + 2 i1, each integral to quad's epsabs, and the closed
+        # form 2 k pi^2 (sin z J1 - cos z J0) to a few eps of its terms
+        assert closed == pytest.approx(quad, abs=4 * epsabs + 8 * k * math.pi**2 * eps)
+    # the flat plate: 2 pi per radian, and Prandtl-Glauert at M = 0.2
+    assert glauert_lift(lambda x: 0.0, alpha=1.0) == pytest.approx(2 * math.pi, rel=1e-12)
+    assert flat_plate_slope(0.2) == pytest.approx(2 * math.pi / math.sqrt(0.96), rel=1e-12)
+    assert inviscid_reference("mode2", 0.0) == pytest.approx(-12.01, abs=5e-3)
+    with pytest.raises(ValueError):
+        thin_airfoil_camber_lift(0)

@@ -1,13 +1,8 @@
-"""Steady lift of the held plate (validation check 6): references and the grid study.
+"""Steady lift of the held plate (validation check 6): the grid study and the thickness trend.
 
-References (upper bounds at Re = 100; viscosity lowers both, camber lift far more):
-- flat plate at incidence, thin-airfoil theory with the Prandtl-Glauert factor,
-      dC_L/dalpha = 2 pi / sqrt(1 - M^2);
-- static camber z = W sin(k pi x) (x = (1 - cos theta)/2, c = 1), thin-airfoil theory,
-      C_L / W = 2 k pi^2 [sin(k pi/2) J1(k pi/2) - cos(k pi/2) J0(k pi/2)] / sqrt(1 - M^2)
-  (+11.19, -12.01, +16.68 for k = 1, 2, 3 at M = 0).
-`glauert_lift` evaluates the same theory by quadrature of the camber slope, the independent
-check of the closed form.
+The references are thin-airfoil theory's (:mod:`flexwing.theory`: `flat_plate_slope`,
+`thin_airfoil_camber_lift`, `glauert_lift`, `inviscid_reference`; upper bounds at Re = 100,
+viscosity lowers both, camber lift far more); they are importable from here too.
 
 The DNS side: `flexwing.dns.run_steady` holds the plate at constant inputs and converges by
 residual; it records the lift twice, from the body kernel (`cl`) and from the momentum balance on
@@ -23,65 +18,15 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping, Sequence
 
-from scipy import integrate, special
-
 from .labels import mode_number
+from .theory import (
+    flat_plate_slope,
+    glauert_lift,
+    inviscid_reference,
+    prandtl_glauert,
+    thin_airfoil_camber_lift,
+)
 from .validation import grid_convergence, least_squares_law, mixed_order_extrapolation
-
-
-def prandtl_glauert(mach: float) -> float:
-    """1 / sqrt(1 - M^2): the subsonic compressibility factor of steady thin-airfoil lift."""
-    if not 0.0 <= mach < 1.0:
-        raise ValueError(f"Prandtl-Glauert needs 0 <= M < 1, got {mach}")
-    return 1.0 / math.sqrt(1.0 - mach * mach)
-
-
-def flat_plate_slope(mach: float = 0.0) -> float:
-    """Inviscid lift slope dC_L/dalpha (per radian) of a flat plate, 2 pi / sqrt(1 - M^2)."""
-    return 2.0 * math.pi * prandtl_glauert(mach)
-
-
-def thin_airfoil_camber_lift(k: int, mach: float = 0.0) -> float:
-    """Inviscid C_L per unit W of the static camber line W sin(k pi x) (closed form)."""
-    if k < 1:
-        raise ValueError(f"mode number must be >= 1, got {k}")
-    z = k * math.pi / 2.0
-    core = math.sin(z) * special.j1(z) - math.cos(z) * special.j0(z)
-    return 2.0 * k * math.pi**2 * core * prandtl_glauert(mach)
-
-
-def glauert_lift(
-    slope,
-    alpha: float = 0.0,
-    mach: float = 0.0,
-    *,
-    epsabs: float = 1.49e-8,
-    epsrel: float = 1.49e-8,
-) -> float:
-    """Thin-airfoil C_L = 2 pi (A0 + A1/2) of a camber line of slope dz/dx = slope(x) at incidence
-    alpha, by quadrature: A0 = alpha - (1/pi) int dz/dx dtheta, A1 = (2/pi) int dz/dx cos theta.
-    ``epsabs``, ``epsrel``: the accuracy asked of each integral (scipy.integrate.quad's).
-    """
-
-    def dz(theta):
-        return slope(0.5 * (1.0 - math.cos(theta)))
-
-    acc = {"limit": 200, "epsabs": epsabs, "epsrel": epsrel}
-    i0, _ = integrate.quad(dz, 0.0, math.pi, **acc)
-    i1, _ = integrate.quad(lambda th: dz(th) * math.cos(th), 0.0, math.pi, **acc)
-    a0 = alpha - i0 / math.pi
-    a1 = 2.0 * i1 / math.pi
-    return 2.0 * math.pi * (a0 + 0.5 * a1) * prandtl_glauert(mach)
-
-
-def inviscid_reference(label: str, mach: float) -> float:
-    """Thin-airfoil C_L per unit input: per radian for 'pitch', per unit W_k for 'modeK'."""
-    if label == "pitch":
-        return flat_plate_slope(mach)
-    k = mode_number(label)
-    if k is not None:
-        return thin_airfoil_camber_lift(k, mach)
-    raise ValueError(f"no steady thin-airfoil reference for input {label!r}")
 
 
 def steady_coefficients(ds) -> dict:

@@ -3,6 +3,17 @@
 Piston theory (Lighthill; Lomax's indicial lift at t -> 0+, ../shared/reference/anchors.md): in
 the first instant of a motion the pressure on each face is the 1-D acoustic one, p' = -+ rho a
 v_n, so the lift of a normal velocity v_n(x) is C_L = -(4 / M) mean(v_n / U) over the chord.
+
+Theodorsen's and Sears's functions and lifts: the unsteady inviscid incompressible limits.
+
+Steady thin-airfoil theory (the steady lift's references, :mod:`flexwing.steady`), with the
+Prandtl-Glauert factor:
+- flat plate at incidence, dC_L/dalpha = 2 pi / sqrt(1 - M^2) (`flat_plate_slope`);
+- static camber z = W sin(k pi x) (x = (1 - cos theta)/2, c = 1),
+      C_L / W = 2 k pi^2 [sin(k pi/2) J1(k pi/2) - cos(k pi/2) J0(k pi/2)] / sqrt(1 - M^2)
+  (+11.19, -12.01, +16.68 for k = 1, 2, 3 at M = 0; `thin_airfoil_camber_lift`).
+`glauert_lift` evaluates the same theory by quadrature of the camber slope, the independent
+check of the closed form.
 """
 
 from __future__ import annotations
@@ -10,15 +21,21 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from scipy import integrate, special
 
 from .labels import mode_number
 
 __all__ = [
+    "flat_plate_slope",
+    "glauert_lift",
     "gust_over_plunge",
+    "inviscid_reference",
     "piston_theory_D_wdot",
+    "prandtl_glauert",
     "sears",
     "theodorsen",
     "theodorsen_lift",
+    "thin_airfoil_camber_lift",
 ]
 
 
@@ -98,3 +115,121 @@ def gust_over_plunge(omega) -> np.ndarray:
     w = np.asarray(omega, dtype=float)
     k = w / 2.0
     return 2 * math.pi * sears(k) / (2 * math.pi * theodorsen(k) + (math.pi / 2) * 1j * w)
+
+
+def prandtl_glauert(mach: float) -> float:
+    """1 / sqrt(1 - M^2): the subsonic compressibility factor of steady thin-airfoil lift.
+
+    Parameters
+    ----------
+    mach : float
+        The Mach number, 0 <= M < 1.
+
+    Returns
+    -------
+    float
+        The factor.
+    """
+    if not 0.0 <= mach < 1.0:
+        raise ValueError(f"Prandtl-Glauert needs 0 <= M < 1, got {mach}")
+    return 1.0 / math.sqrt(1.0 - mach * mach)
+
+
+def flat_plate_slope(mach: float = 0.0) -> float:
+    """Inviscid lift slope dC_L/dalpha (per radian) of a flat plate, 2 pi / sqrt(1 - M^2).
+
+    Parameters
+    ----------
+    mach : float
+        The Mach number.
+
+    Returns
+    -------
+    float
+        The slope, per radian.
+    """
+    return 2.0 * math.pi * prandtl_glauert(mach)
+
+
+def thin_airfoil_camber_lift(k: int, mach: float = 0.0) -> float:
+    """Inviscid C_L per unit W of the static camber line W sin(k pi x) (closed form).
+
+    Parameters
+    ----------
+    k : int
+        The mode number, >= 1.
+    mach : float
+        The Mach number.
+
+    Returns
+    -------
+    float
+        C_L / W.
+    """
+    if k < 1:
+        raise ValueError(f"mode number must be >= 1, got {k}")
+    z = k * math.pi / 2.0
+    core = math.sin(z) * special.j1(z) - math.cos(z) * special.j0(z)
+    return 2.0 * k * math.pi**2 * core * prandtl_glauert(mach)
+
+
+def glauert_lift(
+    slope,
+    alpha: float = 0.0,
+    mach: float = 0.0,
+    *,
+    epsabs: float = 1.49e-8,
+    epsrel: float = 1.49e-8,
+) -> float:
+    """Thin-airfoil C_L = 2 pi (A0 + A1/2) of a camber line of slope dz/dx = slope(x) at incidence
+    alpha, by quadrature: A0 = alpha - (1/pi) int dz/dx dtheta, A1 = (2/pi) int dz/dx cos theta.
+
+    Parameters
+    ----------
+    slope : callable
+        dz/dx as a function of x in [0, 1] (chords from the leading edge).
+    alpha : float
+        The incidence, radians.
+    mach : float
+        The Mach number (Prandtl-Glauert).
+    epsabs, epsrel : float
+        The accuracy asked of each integral (scipy.integrate.quad's).
+
+    Returns
+    -------
+    float
+        C_L.
+    """
+
+    def dz(theta):
+        return slope(0.5 * (1.0 - math.cos(theta)))
+
+    acc = {"limit": 200, "epsabs": epsabs, "epsrel": epsrel}
+    i0, _ = integrate.quad(dz, 0.0, math.pi, **acc)
+    i1, _ = integrate.quad(lambda th: dz(th) * math.cos(th), 0.0, math.pi, **acc)
+    a0 = alpha - i0 / math.pi
+    a1 = 2.0 * i1 / math.pi
+    return 2.0 * math.pi * (a0 + 0.5 * a1) * prandtl_glauert(mach)
+
+
+def inviscid_reference(label: str, mach: float) -> float:
+    """Thin-airfoil C_L per unit input: per radian for 'pitch', per unit W_k for 'modeK'.
+
+    Parameters
+    ----------
+    label : str
+        ``pitch`` or ``mode<k>``.
+    mach : float
+        The Mach number.
+
+    Returns
+    -------
+    float
+        The steady lift per unit input.
+    """
+    if label == "pitch":
+        return flat_plate_slope(mach)
+    k = mode_number(label)
+    if k is not None:
+        return thin_airfoil_camber_lift(k, mach)
+    raise ValueError(f"no steady thin-airfoil reference for input {label!r}")
