@@ -29,7 +29,7 @@ import numpy as np
 import xarray as xr
 
 from flexwing.maneuvers import base_frequency
-from flexwing.validation import multisine_response
+from flexwing.validation.frequency import multisine_response
 
 
 def _change(new: dict, ref: dict) -> tuple[float, float]:

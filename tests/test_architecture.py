@@ -111,6 +111,8 @@ def test_the_graph_is_read():
         ("flexwing.control", ["flexwing.sysid", "flexwing.dns", "flexwing.plots"]),
         ("flexwing.reduction", ["flexwing.sysid", "flexwing.dns", "flexwing.plots"]),
         ("flexwing.validation", ["flexwing.sysid", "flexwing.dns", "flexwing.plots"]),
+        # the steady study needs the convergence laws alone, not the models or the DNS
+        ("flexwing.steady", ["flexwing.dns", "flexwing.rom", "flexwing.sysid", "flexwing.plots"]),
         (
             "flexwing.plots",
             ["flexwing.dns", "flexwing.sysid", "flexwing.rom", "flexwing.validation"],
@@ -125,6 +127,23 @@ def test_arrows_run_one_way(module, forbidden):
 
 def test_maneuvers_import_nothing_of_the_project():
     assert reaches("flexwing.maneuvers") == set()
+
+
+# flexwing.validation, one concept a module: each imports only modules before it in this list
+VALIDATION_LAYERS = ["checks", "convergence", "frequency", "lift", "sweeps", "physics", "gust",
+                     "summary"]  # fmt: skip
+
+
+def test_validation_modules_import_one_way():
+    package = {m for m in IMPORTS if m.startswith("flexwing.validation.")}
+    assert package == {f"flexwing.validation.{m}" for m in VALIDATION_LAYERS}
+    for i, name in enumerate(VALIDATION_LAYERS):
+        inside = _under(reaches(f"flexwing.validation.{name}"), "flexwing.validation")
+        allowed = {f"flexwing.validation.{m}" for m in VALIDATION_LAYERS[:i]}
+        assert inside <= allowed, f"validation.{name} reaches {sorted(inside - allowed)}"
+    # the judging and the convergence laws stand on numpy and scipy alone
+    for name in ("checks", "convergence"):
+        assert reaches(f"flexwing.validation.{name}") == set(), name
 
 
 def test_the_dns_never_imports_identification_models_plots_or_control():

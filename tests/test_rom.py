@@ -165,6 +165,6 @@ def test_rhp_zeros_one_test_for_every_table():
     np.testing.assert_array_equal(lti.rhp_zeros(z), [2.0, 0.5 - 0.5j])
     np.testing.assert_array_equal(lti.rhp_zeros(z, tol=0.0), [2.0, 1e-13 + 5j, 0.5 - 0.5j])
     assert lti.rhp_zeros([]).size == 0
-    from flexwing.validation import _rhp
+    from flexwing.validation.summary import _rhp
 
     assert _rhp([[2.0, 0.0], [1e-13, 5.0], -1.0]) == [2.0 + 0j]

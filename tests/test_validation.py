@@ -20,6 +20,7 @@ from conftest import RAMP
 from flexwing import lti, rom, validation
 from flexwing.maneuvers import Maneuver, maneuver_from_dict
 from flexwing.model import PulseModel
+from flexwing.validation.gust import _filtered
 
 
 def fixture_model(label="mode1", C_W=2.0, C_Wdot=0.5, pole=-0.5, mach=0.2) -> PulseModel:
@@ -562,7 +563,7 @@ def test_sears_corrected_plunge_of_theodorsens_plate_is_the_gusts_lift(theodorse
 
     t = np.arange(0.0, 20.0, 0.01)
     v = Gust(0.01, 6.0, -3.0).v(0.5, t)
-    gust = validation._filtered(t, v, lambda w: 2 * math.pi * sears(w / 2), 2 * math.pi)
+    gust = _filtered(t, v, lambda w: 2 * math.pi * sears(w / 2), 2 * math.pi)
     got = validation.gust_plunge_equivalence(t, gust, v, theodorsen_models["plunge"])
     assert got["nrmse_sears"] < 5e-3
     assert got["theory_nrmse"] == pytest.approx(got["nrmse"], rel=0.02)

@@ -26,7 +26,7 @@ from .theory import (
     prandtl_glauert,
     thin_airfoil_camber_lift,
 )
-from .validation import grid_convergence, least_squares_law, mixed_order_extrapolation
+from .validation.convergence import grid_convergence, least_squares_law, mixed_order_extrapolation
 
 
 def steady_coefficients(ds) -> dict:
