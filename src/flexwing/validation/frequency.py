@@ -23,13 +23,13 @@ from ..maneuvers import base_frequency
 from ..provenance import provenance_attrs
 
 __all__ = [
+    "bode_dataset",
     "fit_window",
     "harmonic_fit",
     "multi_harmonic_fit",
-    "sine_response",
-    "multisine_response",
-    "bode_dataset",
     "multisine_comparison",
+    "multisine_response",
+    "sine_response",
 ]
 
 
@@ -93,14 +93,10 @@ def multi_harmonic_fit(
 
     Parameters
     ----------
-    t, y : array-like
-        Sample times and values.
+    t, y, window, drift
+        As :func:`harmonic_fit`'s.
     omegas : sequence of float
         The frequencies fitted together.
-    window : tuple of float, optional
-        (start, end) of the samples used; all of them when None.
-    drift : bool
-        Whether to fit the linear drift term.
 
     Returns
     -------
