@@ -144,6 +144,9 @@ def test_validation_modules_import_one_way():
     # the judging and the convergence laws stand on numpy and scipy alone
     for name in ("checks", "convergence"):
         assert reaches(f"flexwing.validation.{name}") == set(), name
+    # the model reduction judges its order as rom_summary does and needs nothing else of it
+    used = _under(reaches("flexwing.reduction"), "flexwing.validation")
+    assert used == {"flexwing.validation.checks"}, used
 
 
 def test_the_dns_never_imports_identification_models_plots_or_control():

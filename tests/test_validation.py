@@ -13,6 +13,7 @@ from dataclasses import dataclass
 from typing import ClassVar
 
 import numpy as np
+import pandas as pd
 import pytest
 import xarray as xr
 from conftest import RAMP
@@ -361,7 +362,9 @@ def test_least_squares_law_holdout_is_the_point_nearest_the_target_refitted():
         validation.least_squares_law([-1.0, 1.0, 2.0], [1.0, 2.0, 3.0], (0, 0.5))
 
 
-def test_summary_table_has_every_error_and_pass_flags():
+def _summary_rows():
+    """One rom_summary row's inputs from the fixture model (pulse, Bode at omega 1 and 2, one
+    maneuver) and thresholds it passes."""
     model = fixture_model()
     omegas = [1.0, 2.0]
     runs = [
@@ -396,6 +399,11 @@ def test_summary_table_has_every_error_and_pass_flags():
         "bode_phase_deg_max": 10.0,
         "maneuver_error_max": 0.1,
     }
+    return rows, thresholds
+
+
+def test_summary_table_has_every_error_and_pass_flags():
+    rows, thresholds = _summary_rows()
     table = validation.summary_table(rows, thresholds)
     row = table.iloc[0]
     assert row["order"] == 1 and row["C_W"] == 2.0
@@ -409,6 +417,33 @@ def test_summary_table_has_every_error_and_pass_flags():
     ):
         assert col in table.columns
     assert bool(row["pulse_ok"]) and bool(row["bode_ok"]) and bool(row["maneuver_combined_ok"])
+
+
+def test_a_value_equal_to_its_maximum_passes_everywhere():
+    """One judgement of a bound (validation.within, <=): an error equal to its maximum passes
+    rom_summary's flags and the model reduction's choice of order, the next float below fails
+    them; NaN never passes."""
+    from flexwing.reduction import smallest_order
+
+    assert validation.within(0.1, 0.1) and not validation.within(0.1, np.nextafter(0.1, 0))
+    assert not validation.within(math.nan, math.inf)
+    rows, _ = _summary_rows()
+    row = validation.summary_table(rows, {"pulse_error_max": 1, "bode_magnitude_rel_max": 1,
+                                          "bode_phase_deg_max": 1,
+                                          "maneuver_error_max": 1}).iloc[0]  # fmt: skip
+    tie = {
+        "pulse_error_max": row["pulse_error"],
+        "bode_magnitude_rel_max": row["bode_mag_err_max"],
+        "bode_phase_deg_max": row["bode_phase_err_deg_max"],
+        "maneuver_error_max": row["maneuver_combined_error"],
+    }
+    flags = ["pulse_ok", "bode_ok", "maneuver_combined_ok"]
+    assert validation.summary_table(rows, tie)[flags].iloc[0].all()
+    below = {k: np.nextafter(v, -np.inf) for k, v in tie.items()}
+    assert not validation.summary_table(rows, below)[flags].iloc[0].any()
+    table = pd.DataFrame({"order": [1, 2], "pulse_error": [0.02, 0.01]})
+    assert smallest_order(table, {"pulse_error_max": 0.02}) == 1
+    assert smallest_order(table, {"pulse_error_max": np.nextafter(0.02, 0)}) == 2
 
 
 def test_mach_sweep_table_compares_the_fast_lift_with_piston_theory():

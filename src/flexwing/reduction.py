@@ -26,6 +26,7 @@ from .control import transmission_zeros
 from .lti import rhp_zeros, wrap_degrees
 from .model import PulseModel
 from .rom import frequency_response, relative_l2_error, simulate
+from .validation.checks import within
 
 __all__ = [
     "hankel_singular_values",
@@ -150,10 +151,24 @@ def reduction_table(
 def smallest_order(table: pd.DataFrame, thresholds: Mapping[str, float]) -> int:
     """The smallest order of `table` whose pulse error is within thresholds["pulse_error_max"]
     and whose Bode errors are within bode_magnitude_rel_max and bode_phase_deg_max (the
-    validation block of the config); the full order if none is."""
-    ok = table["pulse_error"] <= thresholds["pulse_error_max"]
+    validation block of the config; `within`, the judgement of rom_summary's flags too); the
+    full order if none is.
+
+    Parameters
+    ----------
+    table : pandas.DataFrame
+        A `reduction_table` (``order``, ``pulse_error``, optionally the Bode error columns).
+    thresholds : mapping
+        The config's ``validation`` block.
+
+    Returns
+    -------
+    int
+        The order chosen.
+    """
+    ok = within(table["pulse_error"], thresholds["pulse_error_max"])
     if "bode_mag_err_max" in table:
-        ok &= table["bode_mag_err_max"] <= thresholds["bode_magnitude_rel_max"]
-        ok &= table["bode_phase_err_deg_max"] <= thresholds["bode_phase_deg_max"]
+        ok &= within(table["bode_mag_err_max"], thresholds["bode_magnitude_rel_max"])
+        ok &= within(table["bode_phase_err_deg_max"], thresholds["bode_phase_deg_max"])
     good = table.loc[ok, "order"]
     return int(good.min()) if len(good) else int(table["order"].max())

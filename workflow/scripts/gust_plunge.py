@@ -22,7 +22,7 @@ def main(snakemake):
         row = {"mach": mach, "amplitude": gust.amplitude, "length": gust.length}
         row.update({k: v for k, v in r.items() if not k.startswith("cl_")})
         row["tolerance_sears"] = validation.GUST_PLUNGE_NRMSE
-        row["pass"] = bool(r["nrmse_sears"] <= validation.GUST_PLUNGE_NRMSE)
+        row["pass"] = bool(validation.within(r["nrmse_sears"], validation.GUST_PLUNGE_NRMSE))
         save_table(snakemake, pd.DataFrame([row]))
 
 

@@ -65,8 +65,9 @@ def _mach_input_checks(label: str, runs: Mapping, tab, t_slow: float) -> list[Ch
     tt = np.linspace(t_slow, t_end, 2000)
     slow = [np.interp(tt, runs[M]["time"].values, runs[M]["cl_dns"].values) for M in machs]
     d = [np.linalg.norm(slow[i + 1] - slow[i]) / np.linalg.norm(slow[0]) for i in range(2)]
-    t = tol["slow_transient_ratio"]
-    rows.append(Check("slow_transient", label, d[0] / d[1], 0.0, t, d[0] / d[1] < t))
+    rows.append(
+        Check.judged("slow_transient", label, d[0] / d[1], 0.0, tol["slow_transient_ratio"])
+    )
     cw = tab["C_W"].to_numpy()
     ratio = abs(cw[1] - cw[0]) / abs(cw[2] - cw[1])
     rows.append(Check.judged("quasi_steady", label, ratio, 0.6, tol["quasi_steady_ratio"]))
@@ -86,7 +87,7 @@ def mach_checks(comparisons: Sequence[xr.Dataset], table, t_slow: float = 1.0):
     - acoustic_delay (inputs without one): the spread of (t_peak - t_peak_wdot) / M, the fast
       lift's arrival in units of the acoustic time c/a = M c/U, against 0;
     - slow_transient: the difference of the lift for t >= t_slow between successive Mach
-      numbers (relative L2), the lowest pair over the highest, below 1 as the slow response
+      numbers (relative L2), the lowest pair over the highest, at most 1 as the slow response
       converges toward M -> 0;
     - quasi_steady: C_W's successive differences, lowest pair over highest (a finite M -> 0
       limit approached as M^2, Prandtl-Glauert-like, gives 0.6), and the fitted

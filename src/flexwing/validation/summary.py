@@ -2,7 +2,8 @@
 
 :func:`summary_table` holds the model's coefficients, order, Hankel singular values kept,
 right-half-plane zeros, the control facts and the pulse, Bode and maneuver errors, each with
-its pass flag against the config's ``validation`` maxima.
+its pass flag judged by :func:`~flexwing.validation.checks.within` against the config's
+``validation`` maxima.
 """
 
 from __future__ import annotations
@@ -13,6 +14,7 @@ from collections.abc import Mapping, Sequence
 import numpy as np
 
 from ..lti import rhp_zeros
+from .checks import within
 
 __all__ = ["summary_table"]
 
@@ -50,9 +52,9 @@ def summary_table(rows: Sequence[Mapping], thresholds: Mapping):
     model) and ``maneuvers`` (name -> comparison dataset of the combined model at that
     operating point).
 
-    Each pass flag is the error below its maximum: ``pulse_ok`` (``pulse_error_max``),
-    ``bode_ok`` (``bode_magnitude_rel_max`` and ``bode_phase_deg_max``) and
-    ``maneuver_<name>_ok`` (``maneuver_error_max``).
+    Each pass flag is :func:`~flexwing.validation.checks.within` its maximum (an error equal to
+    it passes): ``pulse_ok`` (``pulse_error_max``), ``bode_ok`` (``bode_magnitude_rel_max`` and
+    ``bode_phase_deg_max``) and ``maneuver_<name>_ok`` (``maneuver_error_max``).
 
     Parameters
     ----------
@@ -93,7 +95,7 @@ def summary_table(rows: Sequence[Mapping], thresholds: Mapping):
             if key in facts and np.isscalar(facts[key]):
                 rec[key] = facts[key]
         rec["pulse_error"] = float(r["pulse"].attrs["error"])
-        rec["pulse_ok"] = rec["pulse_error"] < thresholds["pulse_error_max"]
+        rec["pulse_ok"] = within(rec["pulse_error"], thresholds["pulse_error_max"])
         b = r["bode"]
         mag_err = np.abs(b["magnitude_rel_error"].values)
         ph_err = np.abs(b["phase_error"].values)
@@ -104,13 +106,13 @@ def summary_table(rows: Sequence[Mapping], thresholds: Mapping):
         rec["bode_mag_err_max"] = float(mag_err.max())
         rec["bode_phase_err_deg_max"] = float(ph_err.max())
         rec["bode_ok"] = bool(
-            rec["bode_mag_err_max"] < thresholds["bode_magnitude_rel_max"]
-            and rec["bode_phase_err_deg_max"] < thresholds["bode_phase_deg_max"]
+            within(rec["bode_mag_err_max"], thresholds["bode_magnitude_rel_max"])
+            and within(rec["bode_phase_err_deg_max"], thresholds["bode_phase_deg_max"])
         )
         for name, comp in (r.get("maneuvers") or {}).items():
             rec[f"maneuver_{name}_error"] = float(comp.attrs["error"])
-            rec[f"maneuver_{name}_ok"] = (
-                rec[f"maneuver_{name}_error"] < thresholds["maneuver_error_max"]
+            rec[f"maneuver_{name}_ok"] = within(
+                rec[f"maneuver_{name}_error"], thresholds["maneuver_error_max"]
             )
         records.append(rec)
     return pd.DataFrame.from_records(records)
