@@ -30,7 +30,7 @@ import xarray as xr
 
 from flexwing.maneuvers import base_frequency
 from flexwing.runtime import configure
-from flexwing.validation import multisine_response
+from flexwing.validation.frequency import multisine_response
 
 
 def _change(new: dict, ref: dict) -> tuple[float, float]:
