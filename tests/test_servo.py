@@ -383,3 +383,21 @@ def test_off_design_metrics_compare_with_the_designed_loop_and_check_the_other_p
     for key in ("disk_gain_margin_db_min", "disk_phase_margin_deg_min", "S_peak"):
         assert other[f"there_{key}"] == there_checks[key]
     assert abs(other["there_S_peak"] - checks["S_peak"]) > 1e-3 * checks["S_peak"]
+
+
+def test_task_acceptance_is_judged_in_the_library_with_the_configs_thresholds():
+    """control.task_passes: every maximum judged as validation.checks.within (equal passes),
+    the gust's removed fractions as minima (control.gust_removed_min, the schema's 0.5)."""
+    acc = {"nrmse_max": 0.1, "tracking_max": 0.02, "gust_removed_min": 0.5}
+    step = {"dns_vs_rom_nrmse_cl": 0.1, "steady_error": 0.02}
+    assert fc.task_passes("tracking_step", step, acc)
+    assert not fc.task_passes("tracking_step", {**step, "steady_error": np.nextafter(0.02, 1)}, acc)
+    assert not fc.task_passes("tracking_step", {**step, "dns_vs_rom_nrmse_cl": np.nan}, acc)
+    gust = {"dns_vs_rom_nrmse_cl": 0.05, "peak_reduction": 0.5, "rms_reduction": 0.7}
+    assert fc.task_passes("gust", gust, acc)
+    assert not fc.task_passes("gust", {**gust, "rms_reduction": 0.49}, acc)
+    assert not fc.task_passes("gust", gust, {**acc, "gust_removed_min": 0.6})
+    multi = {"dns_vs_rom_nrmse_cl": 0.05, "tracking_nrmse_dns": 0.11}
+    assert not fc.task_passes("tracking_multisine", multi, acc)
+    with pytest.raises(ValueError, match="unknown closed-loop task"):
+        fc.task_passes("hover", multi, acc)

@@ -443,6 +443,7 @@ properties:
           design_order: {type: integer, minimum: 1, default: 10, description: "states of the balanced-truncated design plant (the checks use the full one)"}
       tracking_max: {$ref: "#/$defs/positive", default: 0.02, description: "acceptance: steady tracking error (fraction of the step)"}
       nrmse_max: {$ref: "#/$defs/positive", default: 0.10, description: "acceptance: NRMSE of tracking and of DNS against the model's closed loop"}
+      gust_removed_min: {type: number, minimum: 0, maximum: 1, default: 0.5, description: "acceptance: the fraction of the open-loop peak and RMS gust lift the loop removes"}
 
   validation:
     description: acceptance thresholds reported in rom_summary.csv (pass/fail columns)

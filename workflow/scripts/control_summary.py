@@ -47,13 +47,7 @@ def _row(task: str, name: str, servo, cmp, checks: dict, c: dict, mach: float,
            **predicted}  # fmt: skip
     if task != "tracking_step":  # a steady error is the step's number only
         row["steady_error"] = np.nan
-    close = m["dns_vs_rom_nrmse_cl"] <= c["nrmse_max"]
-    if task == "tracking_step":
-        row["pass"] = bool(m["steady_error"] < c["tracking_max"] and close)
-    elif task == "gust":  # at least half the open-loop disturbance removed
-        row["pass"] = bool(m["peak_reduction"] >= 0.5 and m["rms_reduction"] >= 0.5 and close)
-    else:
-        row["pass"] = bool(m["tracking_nrmse_dns"] <= c["nrmse_max"] and close)
+    row["pass"] = control.task_passes(task, m, c)
     row.update({k: checks.get(k, np.nan) for k in CHECKS})
     return row
 

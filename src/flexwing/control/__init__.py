@@ -16,6 +16,7 @@ One concept a module, imported one way (facts <- servo <- synthesis, loops <- co
   design checks (:func:`sensitivity`, :func:`design_checks`);
 - :mod:`~flexwing.control.comparison`: the designed loop against the DNS and the gust
   models (:func:`loop_comparison`, :func:`loop_metrics`, :func:`off_design_metrics`,
+  :func:`task_passes`,
   :func:`gust_prediction`).
 
 Inside this package ``import control`` is python-control (imports are absolute).
@@ -24,7 +25,13 @@ Inside this package ``import control`` is python-control (imports are absolute).
 from __future__ import annotations
 
 from ..rom import combine  # noqa: F401 - callers reach it as flexwing.control.combine
-from .comparison import gust_prediction, loop_comparison, loop_metrics, off_design_metrics
+from .comparison import (
+    gust_prediction,
+    loop_comparison,
+    loop_metrics,
+    off_design_metrics,
+    task_passes,
+)
 from .facts import control_facts, transmission_zeros, transmission_zeros_of
 from .loops import closed_loop, design_checks, output_loop, sensitivity, simulate_loop
 from .servo import Servo, loop_delay, sampled_plant, servo_from, to_discrete
@@ -48,6 +55,7 @@ __all__ = [
     "sensitivity",
     "simulate_loop",
     "to_discrete",
+    "task_passes",
     "transmission_zeros",
     "transmission_zeros_of",
 ]

@@ -1,7 +1,8 @@
 """The designed loop against the DNS and the gust models: the gust rejection predicted from
 the models alone (:func:`gust_prediction`), a closed-loop DNS run beside the same loop on the
 sampled model (:func:`loop_comparison`) and the numbers of such a comparison
-(:func:`loop_metrics`, :func:`off_design_metrics`).
+(:func:`loop_metrics`, :func:`off_design_metrics`), and whether a task met its acceptance
+(:func:`task_passes`).
 """
 
 from __future__ import annotations
@@ -12,10 +13,11 @@ import xarray as xr
 from ..disturbance import GustLiftModel
 from ..maneuvers import Commanded
 from ..rom import relative_l2_error
+from ..validation.checks import within
 from .loops import design_checks, simulate_loop
 from .servo import Servo
 
-__all__ = ["gust_prediction", "loop_comparison", "loop_metrics", "off_design_metrics"]
+__all__ = ["gust_prediction", "loop_comparison", "loop_metrics", "off_design_metrics", "task_passes"]
 
 
 def gust_prediction(servo: Servo, gust: GustLiftModel, t, v, n_samples: int | None = None):
@@ -187,3 +189,35 @@ def off_design_metrics(run: xr.Dataset, designed: Servo, there: Servo) -> dict:
     keep = ("stable", "disk_gain_margin_db_min", "disk_phase_margin_deg_min", "S_peak")
     out.update({f"there_{k}": checks[k] for k in keep if k in checks})
     return out
+
+
+def task_passes(task: str, metrics: dict, acceptance: dict) -> bool:
+    """Whether one closed-loop task met its acceptance (the config block ``control``).
+
+    Parameters
+    ----------
+    task : str
+        ``tracking_step``, ``tracking_multisine`` or ``gust``.
+    metrics : dict
+        :func:`loop_metrics` of the run.
+    acceptance : dict
+        ``nrmse_max`` (the DNS's lift against the model loop, relative L2; and the multisine's
+        tracking), ``tracking_max`` (the step's steady error, a fraction of the step) and
+        ``gust_removed_min`` (the fraction of the open-loop peak and RMS lift the loop removes).
+
+    Returns
+    -------
+    bool
+        Every bound met, each judged as :func:`flexwing.validation.checks.within` judges a
+        maximum (a value equal to its bound passes, NaN fails); the gust's fractions are minima.
+    """
+    close = within(metrics["dns_vs_rom_nrmse_cl"], acceptance["nrmse_max"])
+    if task == "tracking_step":
+        return bool(close and within(metrics["steady_error"], acceptance["tracking_max"]))
+    if task == "gust":
+        floor = acceptance["gust_removed_min"]
+        removed = [-metrics["peak_reduction"], -metrics["rms_reduction"]]
+        return bool(close and all(within(r, -floor) for r in removed))
+    if task == "tracking_multisine":
+        return bool(close and within(metrics["tracking_nrmse_dns"], acceptance["nrmse_max"]))
+    raise ValueError(f"unknown closed-loop task {task!r}")
