@@ -1,4 +1,4 @@
-# The converged campaign (issue 20): modes 1-3 at M = 0.2 on a grid that resolves the 0.9 %
+# The converged campaign: modes 1-3 at M = 0.2 on a grid that resolves the 0.9 %
 # plate. Overlays config/config.yaml:
 #   snakemake --cores 2 --configfile config/converged.yaml
 # Grid: the lean family's s2 (config/studies/lean_t09.yaml): 207 x 166, dx_min 0.00207, a node

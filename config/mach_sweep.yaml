@@ -1,4 +1,4 @@
-# The Mach sweep (issue 22): modes 1 and 2 at M = 0.1, 0.2 and 0.3 on the default grid.
+# The Mach sweep: modes 1 and 2 at M = 0.1, 0.2 and 0.3 on the default grid.
 # Overlays config/config.yaml:
 #   snakemake mach_sweep --cores 2 --configfile config/mach_sweep.yaml
 # (the target before --configfile, which takes every word after it as a file)

@@ -1,4 +1,4 @@
-# One mode-1 pulse at the paper's resolution (issue 20): the paper's grid (60c x 60c, 409 x 460,
+# One mode-1 pulse at the paper's resolution: the paper's grid (60c x 60c, 409 x 460,
 # dx_min 1e-3) with the default campaign's pulse, so its peak and C_W stand beside the converged
 # profile's (config/converged.yaml). Overlays config/config.yaml:
 #   snakemake --cores 2 results/dns/M0.2/pulse/mode1.nc --configfile config/paper_pulse.yaml
@@ -14,7 +14,7 @@ solver: {viscous: rkl2, step_independent: true}
 # to t = 0.55 equals the converged one's to 7e-5 (docs/validation.md)
 baseflow: {local_time_step: true, residual_tol: 2.0e-3}
 resources: {dns_threads: 2, baseflow_threads: 2, dns_mem_mb: 4000, dns_runtime_min: 300}
-# the pulse to t = 20, not 30: a run to 30 (2.5 h on 2 cores) does not fit a 3 h session
+# the pulse to t = 20, not 30: a run to 30 (2.5 h on 2 cores) is long for a laptop
 # beside the base flow; identified from records cut at t = 20, mode 1's C_W is 0.22 % (default
 # grid) and 0.18 % (lean s2) above the values from t = 30
 pulse: {t_end: 20.0}

@@ -14,7 +14,7 @@ rule control_facts:
         "../scripts/control_facts.py"
 
 
-# Issue 21, part 1 (target `control`, not in `all`): each model reduced by balanced truncation
+# Target `control` (not in `all`): each model reduced by balanced truncation
 # to the smallest order within the validation targets, with the order-vs-error table.
 
 
@@ -36,7 +36,7 @@ rule model_reduction:
         "../scripts/model_reduction.py"
 
 
-# Issue 21, parts 2-3: the lift servos of control.controllers (an LQG servo and a mixed-
+# The lift servos of control.controllers (an LQG servo and a mixed-
 # sensitivity H-infinity one) on the reduced models of control.inputs, their design checks,
 # closed-loop DNS of each task (the DNS reads the controller file) and the summary against the
 # same loop on the models.

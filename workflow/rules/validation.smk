@@ -208,7 +208,7 @@ rule thickness_trend:
         "../scripts/thickness_trend.py"
 
 
-# Target `mach_sweep` (issue 22; `snakemake mach_sweep --configfile config/mach_sweep.yaml`): the pulse of every input
+# Target `mach_sweep` (`snakemake mach_sweep --configfile config/mach_sweep.yaml`): the pulse of every input
 # at every Mach number against piston theory, with the quasi-steady coefficients.
 
 
