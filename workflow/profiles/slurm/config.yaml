@@ -1,8 +1,9 @@
-# SLURM clusters: pip install snakemake-executor-plugin-slurm, then
-#   snakemake --profile workflow/profiles/slurm
-# Each DNS job asks for its rule's threads, mem_mb and runtime (config block `resources`);
-# light rules (identification, figures) run on the login node as local rules would not:
-# they are cheap, so they are submitted too with the default resources below.
+# SLURM clusters (docs/cluster.md): pip install -e '.[slurm]', then
+#   snakemake --workflow-profile workflow/profiles/slurm --slurm-status-command squeue
+# (a workflow profile: it replaces workflow/profiles/default). Each DNS job asks for its rule's
+# threads, mem_mb and runtime (config block `resources`); there are no local rules, so the
+# light rules (identification, tables, figures) are submitted too, with the default resources
+# below.
 executor: slurm
 jobs: 100
 latency-wait: 60
