@@ -401,3 +401,22 @@ def test_task_acceptance_is_judged_in_the_library_with_the_configs_thresholds():
     assert not fc.task_passes("tracking_multisine", multi, acc)
     with pytest.raises(ValueError, match="unknown closed-loop task"):
         fc.task_passes("hover", multi, acc)
+
+
+def test_one_mapping_from_the_config_to_each_designs_arguments():
+    """cases.servo_arguments is the one map of the control block to design_servo / design_hinf
+    keywords: every argument it gives is a keyword of that design, and together they cover
+    every keyword the design has that the config sets (the rest keep the library's defaults,
+    which another test holds to the schema's)."""
+    import inspect
+
+    from flexwing.cases import servo_arguments, servo_config
+
+    cfg = load_campaign()
+    for kind, fn in (("lqg", fc.design_servo), ("hinf", fc.design_hinf)):
+        args = servo_arguments(kind, servo_config(cfg, kind))
+        params = set(inspect.signature(fn).parameters) - {"model"}
+        assert set(args) <= params, (kind, set(args) - params)
+        assert set(args) == params, (kind, params - set(args))
+    with pytest.raises(Exception, match="control.controllers"):
+        servo_arguments("pid", servo_config(cfg, "lqg"))

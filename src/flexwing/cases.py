@@ -308,6 +308,19 @@ def servo_config(config: Mapping, controller: str) -> dict:
     return {**{k: c[k] for k in keys}, "inputs": control_inputs(config)}
 
 
+def servo_arguments(controller: str, c: Mapping) -> dict:
+    """The keyword arguments of one servo's design (``flexwing.control.design_servo`` for lqg,
+    ``design_hinf`` for hinf) from a control section (the config's ``control`` block or
+    :func:`servo_config`'s): the one mapping of config keys to design arguments."""
+    if controller not in SERVO_KEYS:
+        raise ConfigError("control.controllers", f"unknown servo {controller!r}")
+    args = {"dt": c["sample_time"], "inputs": c["inputs"], "w_max": c["w_max"],
+            "cl_scale": c["cl_step"]}  # fmt: skip
+    if controller == "hinf":
+        return {**args, **c["hinf"]}
+    return {**args, **{k: c[k] for k in SERVO_KEYS["lqg"]}}
+
+
 def control_reference(config: Mapping, task: str, scale: float = 1.0) -> dict:
     """The lift reference of a closed-loop task, as a maneuver dict (its W is C_L); `scale`
     multiplies its amplitude (control.amplitudes)."""

@@ -14,6 +14,7 @@ or lacks a column is an error naming the file.
 
 from __future__ import annotations
 
+import math
 import re
 from collections.abc import Callable
 from pathlib import Path
@@ -162,11 +163,91 @@ def control_amplitude(results: Path) -> str:
     return _table(header, rows)
 
 
+def incidence_models(results: Path) -> str:
+    """docs/validation.md's models against the base incidence (incidence/rom_summary.csv): the
+    coefficients, order, checks and control facts per (input, alpha0)."""
+    cols = ["alpha0", "input", "C_W", "C_Wdot", "order", "pulse_error", "bode_mag_err_max",
+            "bode_phase_err_deg_max", "maneuver_combined_error", "n_rhp_zeros", "delay_like",
+            "inverse_response", "delay_group"]  # fmt: skip
+    t = _csv(results, "incidence/rom_summary.csv", cols).sort_values(["input", "alpha0"])
+    rows = []
+    for r in t.itertuples():
+        kind = ("delay-like" if r.delay_like else
+                "inverse response" if r.inverse_response else "")  # fmt: skip
+        rows.append([
+            _input(r.input), f"{r.alpha0:g}", f"{r.C_W:.3f}", f"{r.C_Wdot:.2f}", str(r.order),
+            _pct(r.pulse_error), f"{_pct(r.bode_mag_err_max)} / {r.bode_phase_err_deg_max:.2f} deg",
+            _pct(r.maneuver_combined_error),
+            f"{r.n_rhp_zeros} ({kind})" if kind else str(r.n_rhp_zeros), f"{r.delay_group:.2f}",
+        ])  # fmt: skip
+    header = ["input", "alpha0 (deg)", "C_W (DC gain)", "C_Wdot", "order", "pulse error",
+              "Bode max \\|mag\\| / phase", "combined maneuver", "RHP zeros",
+              "group delay -C_Wdot/C_W"]  # fmt: skip
+    return _table(header, rows)
+
+
+def incidence_baseflows(results: Path) -> str:
+    """The base flows of the incidence sweep (incidence/baseflows.csv): the momentum-balance
+    lift and drag, the lift per radian, the spread over the balance's boxes, the final residual
+    and the time the march converged at."""
+    cols = ["alpha0", "cl_cv", "cd_cv", "cl_cv_spread", "residual", "t_converged"]
+    t = _csv(results, "incidence/baseflows.csv", cols).sort_values("alpha0")
+    rows = []
+    for r in t.itertuples():
+        per_rad = f"{r.cl_cv / math.radians(r.alpha0):.3f}" if r.alpha0 else ""
+        rows.append([f"{r.alpha0:g}", f"{r.cl_cv:.4f}", per_rad, f"{r.cd_cv:.4f}",
+                     f"{r.cl_cv_spread:.1e}", f"{r.residual:.1e}",
+                     f"{r.t_converged:g}"])  # fmt: skip
+    header = ["alpha0 (deg)", "C_L", "C_L / alpha0 (per rad)", "C_D", "C_L spread over boxes",
+              "residual", "converged at t"]  # fmt: skip
+    return _table(header, rows)
+
+
+def off_design(results: Path) -> str:
+    """The servos designed at zero incidence run at the largest (incidence/off_design.csv)."""
+    cols = ["controller", "task", "alpha0_design", "alpha0", "dns_vs_rom_nrmse_cl",
+            "tracking_nrmse_dns", "steady_error", "there_stable", "there_disk_gain_margin_db_min",
+            "there_disk_phase_margin_deg_min", "there_S_peak"]  # fmt: skip
+    t = _csv(results, "incidence/off_design.csv", cols)
+    rows = [[
+        _SERVO.get(r.controller, r.controller), f"{r.alpha0_design:g} / {r.alpha0:g}",
+        _pct(r.dns_vs_rom_nrmse_cl), _pct(r.steady_error), _pct(r.tracking_nrmse_dns),
+        "stable" if r.there_stable else "UNSTABLE",
+        f"{r.there_disk_gain_margin_db_min:.1f} dB, {r.there_disk_phase_margin_deg_min:.1f} deg",
+        f"{r.there_S_peak:.2f}",
+    ] for r in t.itertuples()]  # fmt: skip
+    header = ["servo", "alpha0 designed / run (deg)", "DNS against the designed loop",
+              "steady error", "tracking NRMSE", "loop on the run point's models",
+              "smallest disk margins there", "\\|S\\| peak there"]  # fmt: skip
+    return _table(header, rows)
+
+
+def even_part(results: Path) -> str:
+    """The even-order part of the pulse response at incidence and the odd-part identification
+    (incidence/even_part.csv, benchmarks/incidence_even_part.py)."""
+    cols = ["point", "input", "even_fraction", "even_fraction_after_1", "C_W_plus",
+            "pulse_error_plus", "C_W_odd", "pulse_error_odd", "order_odd"]  # fmt: skip
+    t = _csv(results, "incidence/even_part.csv", cols)
+    rows = [[
+        f"M{r.point}", _input(r.input), _pct(r.even_fraction), _pct(r.even_fraction_after_1),
+        f"{r.C_W_plus:.3f}", _pct(r.pulse_error_plus), f"{r.C_W_odd:.3f}",
+        _pct(r.pulse_error_odd), str(r.order_odd),
+    ] for r in t.itertuples()]  # fmt: skip
+    header = ["point", "input", "even part of the response", "the same after t = 1",
+              "C_W, +W pulse", "pulse error, +W", "C_W, odd part", "pulse error, odd part",
+              "order, odd part"]  # fmt: skip
+    return _table(header, rows)
+
+
 #: every generated table: name -> function of the results folder (docs/results)
 TABLES: dict[str, Callable[[Path], str]] = {
     "default_models": default_models,
     "control_summary": control_summary,
     "control_amplitude": control_amplitude,
+    "incidence_models": incidence_models,
+    "incidence_baseflows": incidence_baseflows,
+    "off_design": off_design,
+    "even_part": even_part,
 }
 
 

@@ -356,19 +356,21 @@ def pulse_vs_mode(table):
     return fig
 
 
-def models_vs_incidence(table, comparisons: Sequence[xr.Dataset]):
-    """The models against the base incidence: C_W and C_Wdot per input against alpha0 (top),
-    and each input's DNS pulse response at every alpha0 (bottom; the model dashed).
+def models_vs_incidence(table, comparisons: Sequence[xr.Dataset], after: float = 0.5):
+    """The models against the base incidence: C_W and C_Wdot per input against alpha0, and
+    the models' checks (pulse error, largest Bode magnitude error) where the table has them
+    (top); each input's DNS pulse response after the fast (acoustic) part, t > ``after``, at
+    every alpha0 (bottom; the model dashed).
 
-    ``table``: rom_summary rows (columns alpha0, input, C_W, C_Wdot); ``comparisons``: the
-    pulse comparisons (:func:`flexwing.validation.lift_comparison` datasets, attribute
-    ``alpha0_deg``)."""
+    ``table``: rom_summary rows (columns alpha0, input, C_W, C_Wdot; optionally pulse_error and
+    bode_mag_err_max); ``comparisons``: the pulse comparisons
+    (:func:`flexwing.validation.lift_comparison` datasets, attribute ``alpha0_deg``)."""
     inputs = list(dict.fromkeys(table["input"]))
     alphas = sorted({float(a) for a in table["alpha0"]})
     colours = plt.cm.viridis(np.linspace(0.0, 0.85, max(len(alphas), 2)))
     with paper_style():
-        fig, axes = plt.subplots(2, max(len(inputs), 2), figsize=(WIDTH, 4.6), squeeze=False,
-                                 gridspec_kw={"wspace": 0.35, "hspace": 0.45})  # fmt: skip
+        fig, axes = plt.subplots(2, max(len(inputs), 3), figsize=(WIDTH, 4.6), squeeze=False,
+                                 gridspec_kw={"wspace": 0.4, "hspace": 0.45})  # fmt: skip
         panels = (("C_W", axes[0, 0], "$C_W$"), ("C_Wdot", axes[0, 1], r"$C_{\dot W}$"))
         for key, ax, name in panels:
             for label in inputs:
@@ -377,7 +379,8 @@ def models_vs_incidence(table, comparisons: Sequence[xr.Dataset]):
             ax.set_xlabel(r"$\alpha_0$ (deg)")
             ax.set_ylabel(name)
         axes[0, 0].legend(loc="best")
-        for ax in axes[0, 2:]:
+        _incidence_errors(axes[0, 2], table, inputs)
+        for ax in axes[0, 3:]:
             ax.set_visible(False)
         for col, label in enumerate(inputs[: axes.shape[1]]):
             ax = axes[1, col]
@@ -387,13 +390,37 @@ def models_vs_incidence(table, comparisons: Sequence[xr.Dataset]):
                 a = float(comp.attrs.get("alpha0_deg", 0.0))
                 colour = colours[alphas.index(a)] if a in alphas else "k"
                 t = comp["time"].values
-                ax.plot(t, comp["cl_dns"].values, color=colour, lw=0.9, label=f"{a:g} deg")
-                ax.plot(t, comp["cl_rom"].values, color=colour, lw=0.6, ls="--")
+                late = t > after
+                ax.plot(t[late], comp["cl_dns"].values[late], color=colour, lw=0.9,
+                        label=f"{a:g} deg")  # fmt: skip
+                ax.plot(t[late], comp["cl_rom"].values[late], color=colour, lw=0.6, ls="--")
             ax.axhline(0.0, color="0.5", lw=0.4)
             ax.set_xlabel(r"$\tau = tU/c$")
             ax.set_ylabel(f"$C_L$, {_label(label)}")
+        for ax in axes[1, len(inputs) :]:
+            ax.set_visible(False)
         axes[1, 0].legend(loc="best", title=r"$\alpha_0$")
     return fig
+
+
+def _incidence_errors(ax, table, inputs) -> None:
+    """Pulse error (solid) and largest Bode magnitude error (dotted) per input against alpha0,
+    on a log scale; the panel is hidden when the table has neither column."""
+    keys = [(k, ls) for k, ls in (("pulse_error", "o-"), ("bode_mag_err_max", "s:"))
+            if k in table]  # fmt: skip
+    if not keys:
+        ax.set_visible(False)
+        return
+    names = {"pulse_error": "pulse $e$", "bode_mag_err_max": "Bode $|$mag$|$"}
+    for i, label in enumerate(inputs):
+        rows = table[table["input"] == label].sort_values("alpha0")
+        for key, style in keys:
+            ax.semilogy(rows["alpha0"], rows[key], style, ms=3, lw=0.8, color=f"C{i}")
+    for key, style in keys:  # the line styles' legend, in black
+        ax.plot([], [], style, ms=3, lw=0.8, color="k", label=names[key])
+    ax.legend(loc="lower right")
+    ax.set_xlabel(r"$\alpha_0$ (deg)")
+    ax.set_ylabel("model error")
 
 
 def pulse_vs_mach(comparisons: Sequence[xr.Dataset], fast_window: float):

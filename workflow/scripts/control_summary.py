@@ -13,6 +13,7 @@ import yaml
 from _common import logged, save_figure, save_table, servos_by_mach
 
 from flexwing import control, plots, rom
+from flexwing.cases import servo_arguments
 from flexwing.disturbance import load_gust_model
 from flexwing.dns.boundaries import Gust
 
@@ -89,10 +90,8 @@ def main(snakemake):
         first_mach = next(iter(models.values()))
         first = first_mach.models[0]
         single = control.design_servo(
-            first_mach, dt=c["sample_time"], inputs=[first.input], w_max=c["w_max"],
-            w_ddot_max=c["w_ddot_max"], cl_scale=c["cl_step"],
-            integral_time=c["integral_time"], noise_ratio=c["noise_ratio"],
-        )  # fmt: skip
+            first_mach, **servo_arguments("lqg", {**c, "inputs": [first.input]})
+        )
         sens[f"LQG servo, {first.input} alone"] = (w, control.sensitivity(single, w))
         zs = control.control_facts(first)["rhp_zero_values"]
         sens["_limits"] = {f"z/2 ({first.input})": float(np.real(z)) / 2 for z in zs[:1]}

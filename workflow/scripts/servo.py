@@ -7,6 +7,7 @@ import yaml
 from _common import logged
 
 from flexwing import control, rom
+from flexwing.cases import servo_arguments
 from flexwing.discrete import save_discrete
 from flexwing.ncio import atomic_path
 from flexwing.results import plain
@@ -14,15 +15,8 @@ from flexwing.results import plain
 
 def design(kind: str, models, c: dict) -> control.Servo:
     """The servo of one controller kind from the config's control section."""
-    common = dict(dt=c["sample_time"], inputs=c["inputs"], w_max=c["w_max"], cl_scale=c["cl_step"])
-    if kind == "lqg":
-        return control.design_servo(
-            models, **common, w_ddot_max=c["w_ddot_max"], integral_time=c["integral_time"],
-            noise_ratio=c["noise_ratio"],
-        )  # fmt: skip
-    if kind == "hinf":
-        return control.design_hinf(models, **common, **c["hinf"])
-    raise ValueError(f"unknown controller {kind!r}")
+    synthesis = {"lqg": control.design_servo, "hinf": control.design_hinf}[kind]
+    return synthesis(models, **servo_arguments(kind, c))
 
 
 def main(snakemake):

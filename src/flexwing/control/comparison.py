@@ -17,7 +17,13 @@ from ..validation.checks import within
 from .loops import design_checks, simulate_loop
 from .servo import Servo
 
-__all__ = ["gust_prediction", "loop_comparison", "loop_metrics", "off_design_metrics", "task_passes"]
+__all__ = [
+    "gust_prediction",
+    "loop_comparison",
+    "loop_metrics",
+    "off_design_metrics",
+    "task_passes",
+]
 
 
 def gust_prediction(servo: Servo, gust: GustLiftModel, t, v, n_samples: int | None = None):
