@@ -239,6 +239,56 @@ def even_part(results: Path) -> str:
     return _table(header, rows)
 
 
+def mach_sweep(results: Path) -> str:
+    """docs/validation.md's Mach sweep (mach_sweep.csv): the fast lift against piston theory
+    and the quasi-steady lift per Mach number."""
+    cols = ["mach", "input", "peak_over_piston", "cl_at_peak_wdot", "C_W"]
+    t = _csv(results, "mach_sweep.csv", cols)
+    labels = list(dict.fromkeys(t["input"]))
+    rows = []
+    for mach, g in t.groupby("mach", sort=True):
+        by = {r.input: r for r in g.itertuples()}
+        first = by[labels[0]]
+        rows.append([f"{mach:g}", f"{first.peak_over_piston:.3f}",
+                     f"{first.cl_at_peak_wdot * mach:.3f}",
+                     *(f"{by[k].C_W:.3f}" for k in labels)])  # fmt: skip
+    header = ["M", f"{_input(labels[0])} lift at peak W_dot / piston theory", "the same x M",
+              *(f"{_input(k)} C_W" for k in labels)]  # fmt: skip
+    return _table(header, rows)
+
+
+_MACH_CHECKS = {
+    "piston_exponent": "piston lift at peak W_dot ~ M^-p: p",
+    "acoustic_delay": "fast lift's arrival after peak W_dot per unit M: spread",
+    "slow_transient": "slow transient (t >= 1): difference 0.1-0.2 over 0.2-0.3",
+    "quasi_steady": "C_W: successive differences, low pair over high pair",
+    "quasi_steady_C0": "C_W = C0 + C2 M^2 fitted: C0",
+    "quasi_steady_C2_over_C0": "the same: C2 / C0 (Prandtl-Glauert 0.5)",
+}
+
+
+def mach_checks(results: Path) -> str:
+    """The Mach sweep's checks (mach_checks.csv) on the default grid beside the coarse grid's
+    (coarse/mach_checks.csv)."""
+    cols = ["check", "input", "value", "reference", "tolerance", "pass"]
+    here = _csv(results, "mach_checks.csv", cols).rename(columns={"pass": "ok"})
+    coarse = _csv(results, "coarse/mach_checks.csv", cols).rename(columns={"pass": "ok"})
+    there = {(r.check, r.input): r for r in coarse.itertuples()}
+
+    def cell(r) -> str:
+        if r is None:
+            return ""
+        verdict = "" if math.isnan(r.tolerance) else (", pass" if r.ok else ", **fail**")
+        return f"{r.value:.3g}{verdict}"
+
+    rows = [[_MACH_CHECKS.get(r.check, r.check), _input(r.input), cell(r),
+             cell(there.get((r.check, r.input))),
+             "" if math.isnan(r.tolerance) else f"{r.tolerance:g}"]
+            for r in here.itertuples()]  # fmt: skip
+    header = ["check", "input", "default grid", "coarse grid", "tolerance"]
+    return _table(header, rows)
+
+
 #: every generated table: name -> function of the results folder (docs/results)
 TABLES: dict[str, Callable[[Path], str]] = {
     "default_models": default_models,
@@ -248,6 +298,8 @@ TABLES: dict[str, Callable[[Path], str]] = {
     "incidence_baseflows": incidence_baseflows,
     "off_design": off_design,
     "even_part": even_part,
+    "mach_sweep": mach_sweep,
+    "mach_checks": mach_checks,
 }
 
 
