@@ -170,3 +170,23 @@ def test_full_order_reduction_is_the_balanced_realisation_of_a_badly_scaled_mode
     nB2, nC2 = np.linalg.norm(bal.B) ** 2, np.linalg.norm(bal.C) ** 2
     assert abs(nB2 - nC2) <= 2.0 * np.linalg.norm(bal.A) * n * tol
     assert "balanced realisation" in bal.order_reason
+
+
+def test_an_unstable_truncation_of_a_stable_model_is_named():
+    """The committed converged mode-3 model (order 20, one Hankel singular value at round-off)
+    truncates to an unstable transient at 12 states: reduce_model warns, naming the input and
+    the order; its stable truncation to 8 states does not."""
+    import warnings
+    from pathlib import Path
+
+    from flexwing import reduction, rom
+
+    path = Path(__file__).resolve().parents[1] / "docs/results/converged/models/mode3.nc"
+    m = rom.load_model(path)
+    assert np.max(np.linalg.eigvals(m.A).real) < 0
+    with pytest.warns(RuntimeWarning, match="mode3: the balanced truncation to 12 states"):
+        reduction.reduce_model(m, 12)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        r = reduction.reduce_model(m, 8)
+    assert np.max(np.linalg.eigvals(r.A).real) < 0

@@ -16,6 +16,7 @@ discarded Hankel singular values (Glover 1984); the tests check it.
 
 from __future__ import annotations
 
+import warnings
 from collections.abc import Mapping
 from dataclasses import replace
 
@@ -41,8 +42,21 @@ __all__ = [
 def reduce_model(model: PulseModel, order: int) -> PulseModel:
     """The PulseModel with its transient reduced to `order` states by balanced truncation (at
     the model's own order: its balanced realisation, the same transfer function with states of
-    comparable scale); C_W, C_Wdot and C_Wddot unchanged."""
+    comparable scale); C_W, C_Wdot and C_Wddot unchanged.
+
+    Balanced truncation keeps a stable transient stable in exact arithmetic; a nearly
+    non-minimal realisation (a Hankel singular value at round-off) can still give an unstable
+    one in floating point, and then a RuntimeWarning says so (the workflow's order choice never
+    takes such an order: its pulse error diverges)."""
     Ar, Br, Cr, hsv = balanced_truncation(model.A, model.B, model.C, order)
+    if order and np.max(np.linalg.eigvals(Ar).real) >= 0.0:
+        warnings.warn(
+            f"{model.input}: the balanced truncation to {order} states of the stable order-"
+            f"{model.order} model is unstable (largest Re of its poles "
+            f"{np.max(np.linalg.eigvals(Ar).real):.3g}); choose another order",
+            RuntimeWarning,
+            stacklevel=2,
+        )
     diag = dict(model.diagnostics)
     diag["reduced_from_order"] = int(model.order)
     diag["hsv_discarded_sum"] = float(np.sum(hsv[order:]))
