@@ -39,6 +39,14 @@ wildcard_constraints:
 DNS = "results/dns/M{point}"
 ROM = "results/rom/M{point}"
 VAL = "results/validation/M{point}"
+CTRL = "results/control/M{point}"
+
+
+def point_dir(pattern, point):
+    """One operating point's folder of a per-point pattern (DNS, ROM, VAL, CTRL)."""
+    return pattern.replace("{point}", point)
+
+
 GRID = "results/grid_convergence/{grid}"
 STEADY = "results/steady_lift/{study}/{grid}/{input}.nc"
 LOGS = "results/logs"
@@ -208,7 +216,7 @@ def summary_inputs(wildcards):
         "models": expand(f"{ROM}/{{input}}.nc", **per_input),
         "pulse": expand(f"{VAL}/pulse_{{input}}.nc", **per_input),
         "bode": expand(f"{VAL}/bode_{{input}}.nc", **per_input),
-        "control": expand(f"results/control/M{{point}}/{{input}}.yaml", **per_input),
+        "control": expand(f"{CTRL}/{{input}}.yaml", **per_input),
         "maneuver": expand(f"{VAL}/maneuver_{{name}}.nc", point=POINTS, name=MANEUVERS),
     }
 

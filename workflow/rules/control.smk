@@ -5,7 +5,7 @@ rule control_facts:
     input:
         model=f"{ROM}/{{input}}.nc",
     output:
-        "results/control/M{point}/{input}.yaml",
+        f"{CTRL}/{{input}}.yaml",
     log:
         f"{LOGS}/control/M{{point}}/{{input}}.log",
     conda:
@@ -24,8 +24,8 @@ rule model_reduction:
         pulse=f"{DNS}/pulse/{{input}}.nc",
         bode=f"{VAL}/bode_{{input}}.nc",
     output:
-        table=f"results/control/M{{point}}/{{input}}_reduction.csv",
-        model=f"results/control/M{{point}}/{{input}}_reduced.nc",
+        table=f"{CTRL}/{{input}}_reduction.csv",
+        model=f"{CTRL}/{{input}}_reduced.nc",
     log:
         f"{LOGS}/control/M{{point}}/{{input}}_reduction.log",
     conda:
@@ -45,12 +45,13 @@ rule model_reduction:
 rule servo:
     input:
         models=expand(
-            "results/control/M{{point}}/{input}_reduced.nc",
+            f"{CTRL}/{{input}}_reduced.nc",
             input=cases.control_inputs(config),
+            allow_missing=True,
         ),
     output:
-        controller="results/control/M{point}/{controller}.nc",
-        checks="results/control/M{point}/{controller}_checks.yaml",
+        controller=f"{CTRL}/{{controller}}.nc",
+        checks=f"{CTRL}/{{controller}}_checks.yaml",
     log:
         f"{LOGS}/control/M{{point}}/{{controller}}.log",
     conda:
@@ -64,7 +65,7 @@ rule servo:
 use rule pulse as closed_loop with:
     input:
         baseflow=f"{DNS}/baseflow.nc",
-        controller="results/control/M{point}/{controller}.nc",
+        controller=f"{CTRL}/{{controller}}.nc",
     output:
         f"{DNS}/closed_loop/{{controller}}/{{task}}.nc",
     log:
@@ -98,7 +99,7 @@ rule gust_model:
     input:
         gust=f"{DNS}/gust_open.nc",
     output:
-        "results/control/M{point}/gust_model.nc",
+        f"{CTRL}/gust_model.nc",
     log:
         f"{LOGS}/control/M{{point}}/gust_model.log",
     conda:
@@ -112,12 +113,12 @@ rule gust_model:
 rule control_summary:
     input:
         controller=expand(
-            "results/control/M{point}/{controller}.nc",
+            f"{CTRL}/{{controller}}.nc",
             point=POINTS,
             controller=CONTROLLERS,
         ),
         checks=expand(
-            "results/control/M{point}/{controller}_checks.yaml",
+            f"{CTRL}/{{controller}}_checks.yaml",
             point=POINTS,
             controller=CONTROLLERS,
         ),
@@ -128,9 +129,9 @@ rule control_summary:
             task=cases.CONTROL_TASKS,
         ),
         gust_open=expand(f"{DNS}/gust_open.nc", point=POINTS),
-        gust_model=expand("results/control/M{point}/gust_model.nc", point=POINTS),
+        gust_model=expand(f"{CTRL}/gust_model.nc", point=POINTS),
         models=expand(
-            "results/control/M{point}/{input}_reduced.nc",
+            f"{CTRL}/{{input}}_reduced.nc",
             point=POINTS,
             input=cases.control_inputs(config),
         ),
@@ -192,12 +193,12 @@ use rule gust_open as gust_open_scaled with:
 rule control_amplitude:
     input:
         controller=expand(
-            "results/control/M{point}/{controller}.nc",
+            f"{CTRL}/{{controller}}.nc",
             point=POINTS,
             controller=CONTROLLERS,
         ),
         models=expand(
-            "results/control/M{point}/{input}_reduced.nc",
+            f"{CTRL}/{{input}}_reduced.nc",
             point=POINTS,
             input=cases.control_inputs(config),
         ),
@@ -243,7 +244,7 @@ rule gust_plunge:
         gust=f"{DNS}/gust_open.nc",
         plunge=f"{ROM}/plunge.nc",
     output:
-        table="results/control/M{point}/gust_plunge.csv",
+        table=f"{CTRL}/gust_plunge.csv",
     log:
         f"{LOGS}/control/M{{point}}/gust_plunge.log",
     conda:
@@ -257,14 +258,12 @@ rule gust_plunge:
 rule control:
     input:
         expand(
-            "results/control/M{point}/{input}_reduction.csv",
+            f"{CTRL}/{{input}}_reduction.csv",
             point=POINTS,
             input=[k for k in INPUTS if labels.mode_number(k)],
         ),
         f"{TAB}/control_summary.csv",
-        expand("results/control/M{point}/gust_plunge.csv", point=POINTS)
-        if "plunge" in RIGID
-        else [],
+        expand(f"{CTRL}/gust_plunge.csv", point=POINTS) if "plunge" in RIGID else [],
 
 
 # How far one controller carries (target `incidence_control`): the servos designed at
@@ -274,7 +273,7 @@ rule control:
 use rule closed_loop as off_design_closed_loop with:
     input:
         baseflow=f"{DNS}/baseflow.nc",
-        controller=f"results/control/M{DESIGN_POINT}/{{controller}}.nc",
+        controller=f"{point_dir(CTRL, DESIGN_POINT)}/{{controller}}.nc",
     output:
         f"{DNS}/off_design/closed_loop/{{controller}}/{{task}}.nc",
     log:
@@ -290,17 +289,17 @@ use rule closed_loop as off_design_closed_loop with:
 rule off_design:
     input:
         controller=expand(
-            "results/control/M{point}/{controller}.nc",
+            f"{CTRL}/{{controller}}.nc",
             point=DESIGN_POINT,
             controller=CONTROLLERS,
         ),
         design_models=expand(
-            "results/control/M{point}/{input}_reduced.nc",
+            f"{CTRL}/{{input}}_reduced.nc",
             point=DESIGN_POINT,
             input=cases.control_inputs(config),
         ),
         models=expand(
-            "results/control/M{point}/{input}_reduced.nc",
+            f"{CTRL}/{{input}}_reduced.nc",
             point=OFF_POINT,
             input=cases.control_inputs(config),
         ),
