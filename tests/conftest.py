@@ -77,6 +77,7 @@ def job_counts(config):
     return {
         "baseflow": n_mach,
         "pulse": n_in * n_mach,
+        "pulse_minus": n_in * n_mach if config["pulse"]["paired"] else 0,
         "identify": n_in * n_mach,
         "rom": n_mach,
         "sine": 0 if multi else n_in * n_mach * n_w,

@@ -442,3 +442,45 @@ def test_an_options_object_identifies_as_its_keywords(pulse_grid, paper_pulse):
     for name in ("A", "B", "C"):
         np.testing.assert_array_equal(getattr(by_object, name), getattr(by_keywords, name))
     assert (by_object.C_W, by_object.C_Wdot) == (by_keywords.C_W, by_keywords.C_Wdot)
+
+
+# --------------------------------------------------------------------------- +W / -W pairs
+def test_the_odd_part_of_a_pulse_pair_removes_an_even_order_part_exactly():
+    """A known linear response (the compressible truth) plus an even-order part q(t) (a fixed
+    multiple of the response squared, as a base incidence adds): the pair's odd part is the
+    linear response to round-off, its identification recovers C_W as the linear data's does,
+    and the single +W pulse's does not; `even_fraction` reports the part removed."""
+    from flexwing.maneuvers import LinearRamp
+    from flexwing.sysid import odd_part
+
+    truth, t = compressible_truth(), dns_grid(300.0)  # Theodorsen settles slowly
+    minus_pulse = LinearRamp(w_max=-DNS_PULSE.w_max, a=DNS_PULSE.a, t1=DNS_PULSE.t1,
+                             t2=DNS_PULSE.t2)  # fmt: skip
+    lin = response_dataset(truth, t, {"mode1": DNS_PULSE}, mach=0.2, reynolds=100.0)
+    neg = response_dataset(truth, t, {"mode1": minus_pulse}, mach=0.2, reynolds=100.0)
+    np.testing.assert_allclose(neg.cl.values, -lin.cl.values, rtol=0, atol=1e-15)
+    q = 3.0 * lin.cl.values**2 / np.max(np.abs(lin.cl.values))  # even in W
+    plus, minus = lin.copy(), neg.copy()
+    plus["cl"], minus["cl"] = lin.cl + q, neg.cl + q
+    odd = odd_part(plus, minus)
+    np.testing.assert_allclose(odd.cl.values, lin.cl.values, rtol=0, atol=1e-15)
+    assert odd.attrs["paired"] == 1
+    assert odd.attrs["even_fraction"] == pytest.approx(
+        np.linalg.norm(q) / np.linalg.norm(plus.cl.values), rel=1e-12
+    )
+    m_lin, m_odd, m_plus = (identify_pulse(d) for d in (lin, odd, plus))
+    assert m_odd.C_W == pytest.approx(m_lin.C_W, rel=1e-9)
+    assert abs(m_plus.C_W / m_lin.C_W - 1) > 1e-3  # the even part biases a single pulse
+
+
+def test_a_pair_that_is_not_plus_and_minus_of_one_case_is_refused():
+    from flexwing.sysid import PairError, odd_part
+
+    t = dns_grid(5.0)
+    truth = compressible_truth()
+    plus = response_dataset(truth, t, {"mode1": DNS_PULSE}, mach=0.2, reynolds=100.0)
+    with pytest.raises(PairError, match="W are not of opposite sign"):
+        odd_part(plus, plus)
+    other = plus.isel(time=slice(0, -1))
+    with pytest.raises(PairError, match="output times"):
+        odd_part(plus, other)

@@ -63,6 +63,15 @@ def test_sweep_config_fans_out_to_eight_pulses():
     assert counts["pulse_vs_mach"] == 1 and counts["pulse_vs_mode"] == 1
 
 
+def test_paired_pulses_plan_a_minus_pulse_per_input_and_feed_its_models():
+    """pulse.paired: one -W_max pulse beside each pulse; identify, pulse_check and
+    model_reduction read both (the pair's odd part); nothing else changes."""
+    counts = job_counts("--config", "pulse={paired: true}")
+    check(counts, expected({"pulse": {"paired": True}}))
+    assert counts["pulse_minus"] == counts["pulse"] == 3
+    assert "pulse_minus" not in job_counts()
+
+
 def test_command_line_override():
     counts = job_counts("--config", "modes=[1,2]")
     check(counts, {"pulse": 2, "identify": 2, "multisine": 2, "maneuver": 1})

@@ -7,6 +7,7 @@ The tiny grid checks plumbing, not physics: its models are not expected to valid
 
 from __future__ import annotations
 
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -223,11 +224,12 @@ def test_steady_lift_with_grid_sequencing(tmp_path):
 def test_the_incidence_sweep_runs_a_point_per_incidence(tmp_path):
     """`snakemake incidence_sweep` with alpha0 = [0, 4] on the tiny campaign: zero incidence in
     today's directory (M0.2), 4 deg in M0.2_a4 with its base flow's stream turned and probed,
-    rom_summary.csv one row per (alpha0, input), the figure written."""
+    rom_summary.csv one row per (alpha0, input), the figure written; the models identified from
+    +W / -W pulse pairs (pulse.paired), whose -W runs are written beside the pulses."""
     proc = snakemake(
         tmp_path, "incidence_sweep", "--cores", "2", "--config", "alpha0=[0,4]",
         "baseflow={residual_tol: 5.0e-3, t_max: 30.0, probe_time: 2.0, local_time_step: false}",
-        "solver={sponge_width: 2.5, step_independent: true}",
+        "solver={sponge_width: 2.5, step_independent: true}", "pulse={paired: true}",
     )  # fmt: skip
     assert proc.returncode == 0, proc.stdout[-5000:] + proc.stderr[-5000:]
     res = tmp_path / "results"
@@ -241,5 +243,13 @@ def test_the_incidence_sweep_runs_a_point_per_incidence(tmp_path):
         (0.0, "mode1"), (0.0, "mode2"), (4.0, "mode1"), (4.0, "mode2")
     ]  # fmt: skip
     assert (res / "figures/models_vs_incidence.png").stat().st_size > 0
+    even = {}
+    for point in ("M0.2", "M0.2_a4"):
+        assert (res / f"dns/{point}/pulse/mode1_minus.nc").exists()
+        log = (res / f"logs/rom/{point}/mode1.log").read_text()
+        even[point] = float(re.search(r"paired pulse: the even part is (\S+) of", log).group(1))
+    # zero incidence: the mirror symmetry leaves no even part (round-off of the lift's
+    # momentum balance, ~1e-13 of the response); at 4 deg there is one
+    assert even["M0.2"] < 1e-9 < 1e-4 < even["M0.2_a4"], even
     base = pd.read_csv(res / "tables/baseflows.csv")
     assert base["alpha0"].tolist() == [0.0, 4.0] and base["probe_time"].tolist() == [2.0, 2.0]

@@ -62,10 +62,12 @@ __all__ = [
 # maneuvers (dicts for flexwing.maneuvers.maneuver_from_dict)
 
 
-def pulse_maneuver(config: Mapping) -> dict:
-    """The identification pulse: the linear ramp of eq. 7 (same for every input)."""
+def pulse_maneuver(config: Mapping, sign: float = 1.0) -> dict:
+    """The identification pulse: the linear ramp of eq. 7 (same for every input); ``sign`` -1
+    gives the -W_max pulse of a pair (``pulse.paired``)."""
     p = config["pulse"]
-    return {"kind": "linear_ramp", "w_max": p["w_max"], "a": p["a"], "t1": p["t1"], "t2": p["t2"]}
+    w_max = p["w_max"] if sign > 0 else -p["w_max"]
+    return {"kind": "linear_ramp", "w_max": w_max, "a": p["a"], "t1": p["t1"], "t2": p["t2"]}
 
 
 def sine_maneuver(config: Mapping, omega: str | float) -> dict:
@@ -235,14 +237,18 @@ def pitch_step_cases(config: Mapping, mach: float, t_end: float, dt_output: floa
 
 
 def pulse_case(
-    config: Mapping, point: str | float, label: str, grid: Mapping | None = None
+    config: Mapping,
+    point: str | float,
+    label: str,
+    grid: Mapping | None = None,
+    sign: float = 1.0,
 ) -> dict:
-    """Pulse DNS of one input (eq. 7) at one operating point."""
+    """Pulse DNS of one input (eq. 7) at one operating point (``sign`` -1: of -W_max)."""
     p = config["pulse"]
     return _forced(
         config,
         point,
-        {label: pulse_maneuver(config)},
+        {label: pulse_maneuver(config, sign)},
         p["t_end"],
         p["dt_output"],
         grid,

@@ -108,6 +108,8 @@ def dns_case(kind):
             return cases.baseflow_case(config, wildcards.point)
         if kind == "pulse":
             return cases.pulse_case(config, wildcards.point, wildcards.input)
+        if kind == "pulse_minus":
+            return cases.pulse_case(config, wildcards.point, wildcards.input, sign=-1.0)
         if kind == "sine":
             return cases.sine_case(
                 config, wildcards.point, wildcards.input, wildcards.omega
@@ -170,6 +172,16 @@ def input_models(wildcards):
 
 def sysid_options(wildcards):
     return copy.deepcopy(config["sysid"])
+
+
+def pulse_runs(wildcards):
+    """The pulse run of an input, and with `pulse.paired` its -W_max twin (the models are
+    identified and checked on the pair's odd part)."""
+    pulse = f"{point_dir(DNS, wildcards.point)}/pulse/{wildcards.input}"
+    runs = {"dns": f"{pulse}.nc"}
+    if config["pulse"]["paired"]:
+        runs["minus"] = f"{pulse}_minus.nc"
+    return runs
 
 
 def pulse_inputs(wildcards):

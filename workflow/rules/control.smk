@@ -20,8 +20,8 @@ rule control_facts:
 
 rule model_reduction:
     input:
+        unpack(pulse_runs),
         model=f"{ROM}/{{input}}.nc",
-        pulse=f"{DNS}/pulse/{{input}}.nc",
         bode=f"{VAL}/bode_{{input}}.nc",
     output:
         table=f"{CTRL}/{{input}}_reduction.csv",

@@ -48,6 +48,20 @@ use rule baseflow as pulse with:
         checkpoint=f"{CKPT}/M{{point}}/pulse/{{input}}.npz",
 
 
+# the -W_max twin of a pulse (config pulse.paired)
+use rule pulse as pulse_minus with:
+    output:
+        f"{DNS}/pulse/{{input}}_minus.nc",
+    log:
+        f"{LOGS}/dns/M{{point}}/pulse/{{input}}_minus.log",
+    benchmark:
+        f"{BENCH}/dns/M{{point}}/pulse/{{input}}_minus.tsv"
+    params:
+        runner="forced",
+        case=dns_case("pulse_minus"),
+        checkpoint=f"{CKPT}/M{{point}}/pulse/{{input}}_minus.npz",
+
+
 use rule pulse as sine with:
     output:
         f"{DNS}/sine/{{input}}_w{{omega}}.nc",

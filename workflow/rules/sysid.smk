@@ -3,7 +3,7 @@
 
 rule identify:
     input:
-        pulse=f"{DNS}/pulse/{{input}}.nc",
+        unpack(pulse_runs),
     output:
         f"{ROM}/{{input}}.nc",
     log:

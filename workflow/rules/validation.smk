@@ -3,7 +3,7 @@
 
 rule pulse_check:
     input:
-        dns=f"{DNS}/pulse/{{input}}.nc",
+        unpack(pulse_runs),
         model=f"{ROM}/{{input}}.nc",
     output:
         f"{VAL}/pulse_{{input}}.nc",

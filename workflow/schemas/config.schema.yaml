@@ -227,6 +227,13 @@ properties:
       t1: {type: number, minimum: 0, default: 0.05, description: "ramp start; >= 5/a so W_dot(0) ~ 0"}
       t2: {type: number, minimum: 0, default: 0.06, description: "ramp end"}
       t_end: {$ref: "#/$defs/positive", default: 30.0, description: "end of the pulse run (c/U): the lift must have settled"}
+      paired:
+        type: boolean
+        default: false
+        description: >
+          identify from the odd part (r - n)/2 of the pulse r and a second pulse n of -W_max
+          (one more DNS per input): removes the response's even-order part, which the mirror
+          symmetry makes zero at zero incidence but not at a base incidence
       dt_output: {$ref: "#/$defs/positive", default: 0.01, description: "output spacing after t_fine"}
       dt_output_fine:
         $ref: "#/$defs/positive"

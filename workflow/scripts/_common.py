@@ -98,3 +98,21 @@ def servos_by_mach(model_paths, controller_paths) -> tuple[dict, dict]:
         mach = p.parent.name
         servos[(mach, p.stem)] = control.servo_from(load_discrete(p), models[mach])
     return models, servos
+
+
+def read_pulse(inputs):
+    """The pulse run a rule reads (input ``dns``), or with ``minus`` (config pulse.paired) the
+    odd part of the +W / -W pair (flexwing.sysid.odd_part): the response the models are
+    identified from and checked against."""
+    import xarray as xr
+
+    from flexwing.sysid import odd_part
+
+    with xr.open_dataset(inputs.dns) as ds:
+        plus = ds.load()
+    if "minus" not in inputs.keys():
+        return plus
+    with xr.open_dataset(inputs.minus) as ds:
+        pair = odd_part(plus, ds.load())
+    print(f"paired pulse: the even part is {pair.attrs['even_fraction']:.3e} of the response")
+    return pair

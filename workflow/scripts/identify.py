@@ -1,15 +1,13 @@
 """Rule `identify`: ERA on one pulse response -> the model of eq. 5 for that input."""
 
-import xarray as xr
-from _common import logged
+from _common import logged, read_pulse
 
 
 def main(snakemake):
     from flexwing import rom, sysid
 
     with logged(snakemake.log[0]):
-        with xr.open_dataset(snakemake.input.pulse) as ds:
-            ds = ds.load()
+        ds = read_pulse(snakemake.input)
         options = dict(snakemake.params.sysid)
         order = options.pop("order", None)
         model = sysid.identify_pulse(ds, order=order, **options)

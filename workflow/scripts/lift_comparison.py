@@ -1,8 +1,7 @@
 """Rules `pulse_check` and `maneuver_compare`: a model driven by the inputs of a DNS run (its
 own pulse, or a combined maneuver), against that run's lift."""
 
-import xarray as xr
-from _common import logged
+from _common import logged, read_pulse
 
 from flexwing import rom, validation
 from flexwing.model import PulseModel
@@ -11,8 +10,7 @@ from flexwing.ncio import write_netcdf_atomic
 
 def main(snakemake):
     with logged(snakemake.log[0]):
-        with xr.open_dataset(snakemake.input.dns) as ds:
-            ds = ds.load()
+        ds = read_pulse(snakemake.input)
         model = rom.load_model(snakemake.input.model)
         comparison = validation.lift_comparison(ds, model, dict(snakemake.params.inputs))
         what = "pulse reproduction" if isinstance(model, PulseModel) else "maneuver"

@@ -3,7 +3,7 @@ smallest order within the validation targets, against its own pulse DNS and sine
 points; the order-vs-error table (column `chosen` marks that order) and the reduced model."""
 
 import xarray as xr
-from _common import logged
+from _common import logged, read_pulse
 
 from flexwing import rom
 from flexwing.ncio import write_csv_atomic
@@ -13,11 +13,9 @@ from flexwing.reduction import reduce_model, reduction_table, smallest_order
 def main(snakemake):
     with logged(snakemake.log[0]):
         model = rom.load_model(snakemake.input.model)
-        with (
-            xr.open_dataset(snakemake.input.pulse) as p,
-            xr.open_dataset(snakemake.input.bode) as b,
-        ):
-            pulse, bode = p.load(), b.load()
+        pulse = read_pulse(snakemake.input)
+        with xr.open_dataset(snakemake.input.bode) as b:
+            bode = b.load()
         table = reduction_table(model, pulse, bode)
         order = smallest_order(table, dict(snakemake.params.thresholds))
         table["chosen"] = table["order"] == order
