@@ -43,9 +43,9 @@ def test_model_reduction_script_saves_the_smallest_adequate_order(tmp_path):
         tw = np.arange(0.0, 30.0 + 4 * math.pi / w + 1e-9, 2 * math.pi / w / 100)
         runs.append(fixture_run(model, {"mode1": sine_spec(w)}, tw))
     bode = validation.bode_dataset(runs, omegas, 2, model)
-    paths = {k: str(tmp_path / f"{k}.nc") for k in ("model", "pulse", "bode")}
+    paths = {k: str(tmp_path / f"{k}.nc") for k in ("model", "dns", "bode")}  # dns: the pulse
     rom.save_model(model, paths["model"])
-    pulse.to_netcdf(paths["pulse"])
+    pulse.to_netcdf(paths["dns"])
     bode.to_netcdf(paths["bode"])
     thresholds = {"pulse_error_max": 0.02, "bode_magnitude_rel_max": 0.05,
                   "bode_phase_deg_max": 5.0}  # fmt: skip

@@ -110,9 +110,10 @@ def read_pulse(inputs):
 
     with xr.open_dataset(inputs.dns) as ds:
         plus = ds.load()
-    if "minus" not in inputs.keys():
+    minus = inputs.get("minus")
+    if minus is None:
         return plus
-    with xr.open_dataset(inputs.minus) as ds:
+    with xr.open_dataset(minus) as ds:
         pair = odd_part(plus, ds.load())
     print(f"paired pulse: the even part is {pair.attrs['even_fraction']:.3e} of the response")
     return pair
