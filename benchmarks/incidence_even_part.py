@@ -19,7 +19,6 @@ options) on +W alone and on the odd part (r - n)/2. Writes one CSV row per input
 from __future__ import annotations
 
 import argparse
-import copy
 import sys
 import tempfile
 from pathlib import Path
@@ -40,7 +39,7 @@ from flexwing.sysid import identify_pulse  # noqa: E402
 
 
 def _negative_pulse(case: dict, base: Path, label: str, kept: Path | None) -> xr.Dataset:
-    """The -W pulse of one input (the sweep's pulse case with w_max negated), in memory: read
+    """The -W pulse of one input (`cases.pulse_case` with sign -1), in memory: read
     from ``kept/{label}.nc`` when that holds it (an earlier run of the same case, checked by
     its W), else run."""
     path = None if kept is None else kept / f"{label}.nc"
@@ -94,8 +93,7 @@ def main() -> None:
     base = args.results / "dns" / f"M{args.point}" / "baseflow.nc"
     rows = []
     for label in args.inputs:
-        case = copy.deepcopy(cases.pulse_case(config, args.point, label))
-        case["inputs"][label]["w_max"] = -case["inputs"][label]["w_max"]
+        case = cases.pulse_case(config, args.point, label, sign=-1.0)
         minus = _negative_pulse(case, base, label, args.kept)
         with xr.open_dataset(
             args.results / "dns" / f"M{args.point}" / "pulse" / f"{label}.nc"
