@@ -35,7 +35,7 @@ from conftest import load_campaign  # noqa: E402
 from flexwing import cases  # noqa: E402
 from flexwing.dns.run import run_forced  # noqa: E402
 from flexwing.runtime import configure  # noqa: E402
-from flexwing.sysid import identify_pulse  # noqa: E402
+from flexwing.sysid import identify_pulse, odd_part  # noqa: E402
 
 
 def _negative_pulse(case: dict, base: Path, label: str, kept: Path | None) -> xr.Dataset:
@@ -59,19 +59,17 @@ def _negative_pulse(case: dict, base: Path, label: str, kept: Path | None) -> xr
 
 
 def _row(point, label, plus: xr.Dataset, minus: xr.Dataset, options: dict) -> dict:
-    if not np.array_equal(plus["time"].values, minus["time"].values):
-        raise ValueError(f"{label}: the +W and -W runs have different output times")
-    r, n = plus["cl"].values, minus["cl"].values
+    odd = odd_part(plus, minus)  # checks the pair; its even_fraction is over the whole record
     late = plus["time"].values > 1.0
-    even = (r + n) / 2
-    odd = plus.copy()
-    odd["cl"] = (plus["cl"] - minus["cl"]) / 2
+    even = plus["cl"].values - odd["cl"].values
     m_plus = identify_pulse(plus, **options)
     m_odd = identify_pulse(odd, **options)
     return {
         "point": point, "input": label,
-        "even_fraction": float(np.linalg.norm(even) / np.linalg.norm(r)),
-        "even_fraction_after_1": float(np.linalg.norm(even[late]) / np.linalg.norm(r[late])),
+        "even_fraction": odd.attrs["even_fraction"],
+        "even_fraction_after_1": float(
+            np.linalg.norm(even[late]) / np.linalg.norm(plus["cl"].values[late])
+        ),
         "C_W_plus": m_plus.C_W, "C_Wdot_plus": m_plus.C_Wdot, "order_plus": m_plus.order,
         "pulse_error_plus": float(m_plus.diagnostics["pulse_error"]),
         "C_W_odd": m_odd.C_W, "C_Wdot_odd": m_odd.C_Wdot, "order_odd": m_odd.order,

@@ -137,6 +137,8 @@ def test_simulate_loop_is_the_closed_loops_state_recursion(servo):
             x = A @ x + B @ v[:, k]
         cl_k, u_k = fc.simulate_loop(servo, r, d)
         assert type(cl_k) is np.ndarray and u_k.shape == (len(servo.inputs), n)
+        # the same products summed in another order: round-off, ~n eps per step carried over
+        # the record by a stable loop (spectral radius < 1), far inside 1e-12 of the signal
         np.testing.assert_allclose(cl_k, y[0], rtol=1e-12, atol=1e-12 * np.max(np.abs(y[0])))
         np.testing.assert_allclose(u_k, y[1:], rtol=1e-12, atol=1e-12 * np.max(np.abs(y[1:])))
 

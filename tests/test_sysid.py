@@ -458,6 +458,8 @@ def test_the_odd_part_of_a_pulse_pair_removes_an_even_order_part_exactly():
                              t2=DNS_PULSE.t2)  # fmt: skip
     lin = response_dataset(truth, t, {"mode1": DNS_PULSE}, mach=0.2, reynolds=100.0)
     neg = response_dataset(truth, t, {"mode1": minus_pulse}, mach=0.2, reynolds=100.0)
+    # a linear simulation of -u is the negated one of u: every product changes sign exactly
+    # (measured: equal to the bit); 1e-15 is ~eps of the peak |cl| 0.96
     np.testing.assert_allclose(neg.cl.values, -lin.cl.values, rtol=0, atol=1e-15)
     q = 3.0 * lin.cl.values**2 / np.max(np.abs(lin.cl.values))  # even in W
     plus, minus = lin.copy(), neg.copy()

@@ -49,11 +49,12 @@ def reduce_model(model: PulseModel, order: int) -> PulseModel:
     one in floating point, and then a RuntimeWarning says so (the workflow's order choice never
     takes such an order: its pulse error diverges)."""
     Ar, Br, Cr, hsv = balanced_truncation(model.A, model.B, model.C, order)
-    if order and np.max(np.linalg.eigvals(Ar).real) >= 0.0:
+    growth = float(np.max(np.linalg.eigvals(Ar).real)) if order else -np.inf
+    if growth >= 0.0:
         warnings.warn(
             f"{model.input}: the balanced truncation to {order} states of the stable order-"
-            f"{model.order} model is unstable (largest Re of its poles "
-            f"{np.max(np.linalg.eigvals(Ar).real):.3g}); choose another order",
+            f"{model.order} model is unstable (largest Re of its poles {growth:.3g}); choose "
+            "another order",
             RuntimeWarning,
             stacklevel=2,
         )
